@@ -1,0 +1,17 @@
+# app: wires the modules into runs (simulation, mission, frame dumps, benchmarks) and the
+# `rescue` program. The only module that sees all the others.
+add_library(rescue_app
+  bench.cpp
+  frame_dump.cpp
+  image_files.cpp
+  mission.cpp
+  simulation.cpp
+)
+target_compile_definitions(rescue_app PRIVATE
+  RESCUE_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+target_link_libraries(rescue_app
+  PUBLIC rescue_world rescue_robot rescue_mapping rescue_perception nlohmann_json::nlohmann_json
+  PRIVATE rescue_warnings rescue_opencv)
+
+add_executable(rescue main.cpp)
+target_link_libraries(rescue PRIVATE rescue_app CLI11::CLI11 rescue_warnings)

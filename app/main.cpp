@@ -1,0 +1,120 @@
+// The `rescue` program: headless missions, frame dumps, benchmarks and arena checks.
+
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "app/bench.hpp"
+#include "app/frame_dump.hpp"
+#include "app/mission.hpp"
+#include "engine/log.hpp"
+#include "engine/yaml_fields.hpp"
+#include "world/arena_file.hpp"
+#include "world/arena_model.hpp"
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitFailed = 1;
+constexpr int kExitIncomplete = 3;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rescue;
+  CLI::App app{"rescue: a search-and-rescue robot simulator and autonomy stack (headless)"};
+  app.require_subcommand(1);
+  const std::filesystem::path assets = assets_dir();
+  const std::string default_arena = (assets / "arenas" / "small_6x4.yaml").string();
+  const std::string default_robot = (assets / "robots" / "p3at.yaml").string();
+
+  MissionOptions mission;
+  mission.arena_path = default_arena;
+  mission.robot_path = default_robot;
+  CLI::App* mission_cmd =
+      app.add_subcommand("mission", "Drive the arena's route headless and write report.json");
+  mission_cmd->add_option("--arena", mission.arena_path, "Arena file (rescue-arena/1 YAML)")
+      ->capture_default_str();
+  mission_cmd->add_option("--robot", mission.robot_path, "Robot file (rescue-robot/1 YAML)")
+      ->capture_default_str();
+  mission_cmd->add_option("--out", mission.out_dir, "Output folder; the report goes to OUT/<arena>/")
+      ->capture_default_str();
+  mission_cmd->add_option("--seed", mission.seed, "Seed for sensor and odometry noise")
+      ->capture_default_str();
+  mission_cmd->add_option("--max-time", mission.max_sim_time_s,
+                          "Simulated seconds before giving up (0: from the route's length)")
+      ->check(CLI::NonNegativeNumber);
+  mission_cmd->add_flag("--steer-by-truth", mission.steer_by_ground_truth,
+                        "Steer by the true pose instead of wheel odometry");
+
+  FrameDumpOptions frames;
+  frames.arena_path = default_arena;
+  frames.robot_path = default_robot;
+  CLI::App* frames_cmd = app.add_subcommand(
+      "frames", "Drive the route and write camera frames (colour, depth, labels) as PNG");
+  frames_cmd->add_option("--arena", frames.arena_path, "Arena file")->capture_default_str();
+  frames_cmd->add_option("--robot", frames.robot_path, "Robot file")->capture_default_str();
+  frames_cmd->add_option("--out", frames.out_dir, "Output folder")->capture_default_str();
+  frames_cmd->add_option("--every", frames.every, "Keep every N-th camera frame")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  frames_cmd->add_option("--max-frames", frames.max_frames, "Stop after writing N frames (0: all)")
+      ->check(CLI::NonNegativeNumber);
+  frames_cmd->add_option("--seed", frames.seed, "Seed for sensor noise")->capture_default_str();
+  frames_cmd->add_flag("--ply", frames.write_ply, "Also write a labelled point cloud per frame");
+
+  BenchOptions bench;
+  bench.arena_path = default_arena;
+  bench.robot_path = default_robot;
+  CLI::App* bench_cmd =
+      app.add_subcommand("bench", "Measure render frames/s, physics steps/s, mission speed");
+  bench_cmd->add_option("--arena", bench.arena_path, "Arena file")->capture_default_str();
+  bench_cmd->add_option("--robot", bench.robot_path, "Robot file")->capture_default_str();
+  bench_cmd->add_option("--frames", bench.render_frames, "Frames per render mode")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  bench_cmd->add_option("--mission-seconds", bench.mission_sim_s, "Simulated seconds of mission")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
+  std::filesystem::path check_path;
+  CLI::App* check_cmd = app.add_subcommand("check", "Validate an arena file and summarise it");
+  check_cmd->add_option("arena", check_path, "Arena file")->required();
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (*mission_cmd) {
+      const MissionResult result = run_mission(mission);
+      std::cout << mission_summary(result.report);
+      if (!result.report_path.empty()) std::cout << "  report: " << result.report_path.string() << "\n";
+      return result.stop_reason == StopReason::route_completed ? 0 : kExitIncomplete;
+    }
+    if (*frames_cmd) {
+      const int written = dump_frames(frames);
+      std::cout << "wrote " << written << " frames to " << frames.out_dir.string() << "\n";
+      return 0;
+    }
+    if (*bench_cmd) {
+      run_bench(bench);
+      return 0;
+    }
+    if (*check_cmd) {
+      const Arena arena = load_arena_file(check_path);
+      const ArenaModel model = compile_arena(arena);
+      std::cout << check_path.string() << ": arena " << arena.name << ", " << arena.size_m.x()
+                << " x " << arena.size_m.y() << " m, " << arena.elements.size() << " elements, "
+                << model.victims.size() << " victims, route of " << arena.route_m.size()
+                << " waypoints: valid\n";
+      return 0;
+    }
+  } catch (const ConfigError& e) {
+    std::cerr << "rescue: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "rescue: error: " << e.what() << "\n";
+    return kExitFailed;
+  }
+  return 0;
+}

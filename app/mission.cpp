@@ -1,0 +1,114 @@
+#include "app/mission.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "engine/atomic_file.hpp"
+#include "world/arena_file.hpp"
+
+#ifndef RESCUE_SOURCE_ASSETS
+#define RESCUE_SOURCE_ASSETS "assets"
+#endif
+
+namespace rescue {
+
+std::filesystem::path assets_dir() {
+  if (const char* env = std::getenv("RESCUE_ASSETS"); env && *env) return env;
+  return RESCUE_SOURCE_ASSETS;
+}
+
+namespace {
+
+nlohmann::json pose_json(const Transform& T) {
+  return {{"x_m", T.translation().x()},
+          {"y_m", T.translation().y()},
+          {"z_m", T.translation().z()},
+          {"yaw_deg", rad_to_deg(yaw_of(T))}};
+}
+
+std::string hex(std::uint64_t value) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
+  return buffer;
+}
+
+}  // namespace
+
+MissionResult run_mission(const MissionOptions& options) {
+  const Arena arena = load_arena_file(options.arena_path);
+  const RobotParams robot = load_robot_params(options.robot_path);
+  SimulationOptions sim_options;
+  sim_options.seed = options.seed;
+  sim_options.steer_by_ground_truth = options.steer_by_ground_truth;
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  Simulation sim(arena, robot, sim_options);
+  const double budget_s =
+      options.max_sim_time_s > 0 ? options.max_sim_time_s : sim.route_time_budget_s();
+  MissionResult result;
+  result.stop_reason = sim.run(budget_s);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  const double sim_s = sim.loop().sim_time_s();
+  const Transform T_true = sim.robot().T_world_body();
+  const Pose2 odom = sim.odometry().pose();
+  const Pose2 truth = sim.robot().pose2();
+  nlohmann::json& r = result.report;
+  r["arena"] = arena.name;
+  r["arena_file"] = options.arena_path.string();
+  r["robot_file"] = options.robot_path.string();
+  r["seed"] = options.seed;
+  r["sim_time_s"] = sim_s;
+  r["wall_time_s"] = wall_s;
+  r["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
+  r["frames"] = sim.frames();
+  r["distance_m"] = sim.distance_m();
+  r["route_completed"] = result.stop_reason == StopReason::route_completed;
+  r["stop_reason"] = std::string(stop_reason_name(result.stop_reason));
+  r["waypoints_reached"] = sim.follower().waypoints_reached();
+  r["waypoints"] = sim.follower().waypoint_count();
+  r["final_pose"] = pose_json(T_true);
+  r["steered_by"] = options.steer_by_ground_truth ? "ground_truth" : "odometry";
+  r["odometry"] = {
+      {"final_pose", {{"x_m", odom.x_m}, {"y_m", odom.y_m}, {"yaw_deg", rad_to_deg(odom.yaw_rad)}}},
+      {"position_error_m", std::hypot(odom.x_m - truth.x_m, odom.y_m - truth.y_m)},
+      {"yaw_error_deg", rad_to_deg(std::abs(wrap_angle_rad(odom.yaw_rad - truth.yaw_rad)))},
+      {"distance_m", sim.odometry().distance_m()}};
+  r["rates_hz"] = {{"physics", robot.tick_hz},
+                   {"controller", robot.controller.rate_hz},
+                   {"camera", robot.camera.rate_hz}};
+  r["pose_hash"] = hex(sim.pose_hash());
+  if (sim.renderer()) r["renderer"] = sim.renderer()->gl_description();
+
+  if (options.write_files) {
+    result.report_path = options.out_dir / arena.name / "report.json";
+    write_file_atomic(result.report_path, r.dump(2) + "\n");
+  }
+  return result;
+}
+
+std::string mission_summary(const nlohmann::json& r) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(2);
+  s << "arena " << r["arena"].get<std::string>() << ", seed " << r["seed"].get<std::uint64_t>()
+    << "\n";
+  s << "  route: " << r["waypoints_reached"].get<size_t>() << " of "
+    << r["waypoints"].get<size_t>() << " waypoints, " << r["stop_reason"].get<std::string>()
+    << ", " << r["distance_m"].get<double>() << " m driven\n";
+  const auto& p = r["final_pose"];
+  s << "  final pose: x " << p["x_m"].get<double>() << " m, y " << p["y_m"].get<double>()
+    << " m, yaw " << p["yaw_deg"].get<double>() << " deg; odometry error "
+    << r["odometry"]["position_error_m"].get<double>() << " m, "
+    << r["odometry"]["yaw_error_deg"].get<double>() << " deg\n";
+  s << "  " << r["frames"].get<std::int64_t>() << " camera frames, "
+    << r["sim_time_s"].get<double>() << " s simulated in " << r["wall_time_s"].get<double>()
+    << " s: " << r["real_time_factor"].get<double>() << "x real time\n";
+  return s.str();
+}
+
+}  // namespace rescue

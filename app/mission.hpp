@@ -1,0 +1,40 @@
+#pragma once
+// The headless mission: drive the arena's route with the camera on, then report.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "app/simulation.hpp"
+
+namespace rescue {
+
+struct MissionOptions {
+  std::filesystem::path arena_path;
+  std::filesystem::path robot_path;
+  std::filesystem::path out_dir = "out";  // the report goes to out_dir/<arena name>/
+  std::uint64_t seed = 1;
+  double max_sim_time_s = 0.0;  // 0: the route's own time budget
+  bool steer_by_ground_truth = false;
+  bool write_files = true;
+};
+
+struct MissionResult {
+  nlohmann::json report;
+  StopReason stop_reason = StopReason::running;
+  std::filesystem::path report_path;  // empty if nothing was written
+};
+
+// Loads the arena and robot (ConfigError on bad input, before anything is written), runs the
+// mission and writes report.json atomically.
+MissionResult run_mission(const MissionOptions& options);
+
+// A short human-readable summary of a mission report.
+std::string mission_summary(const nlohmann::json& report);
+
+// The shipped assets folder: $RESCUE_ASSETS if set, else the source tree's assets/.
+std::filesystem::path assets_dir();
+
+}  // namespace rescue

@@ -1,0 +1,137 @@
+#include "app/simulation.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace rescue {
+
+std::string_view stop_reason_name(StopReason reason) {
+  switch (reason) {
+    case StopReason::running: return "running";
+    case StopReason::route_completed: return "route_completed";
+    case StopReason::timed_out: return "timed_out";
+    case StopReason::tipped_over: return "tipped_over";
+    case StopReason::left_arena: return "left_arena";
+    case StopReason::no_route: return "no_route";
+    case StopReason::requested: return "requested";
+  }
+  return "unknown";
+}
+
+namespace {
+
+void hash_bytes(std::uint64_t& hash, const void* data, size_t size) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < size; ++i) hash = (hash ^ bytes[i]) * 0x100000001B3ull;
+}
+
+}  // namespace
+
+Simulation::Simulation(const Arena& arena, const RobotParams& robot,
+                       const SimulationOptions& options)
+    : model_(compile_arena(arena)), params_(robot), options_(options), loop_(robot.tick_hz) {
+  PhysicsSettings physics;
+  physics.tick_hz = robot.tick_hz;
+  physics.solver_iterations = robot.solver_iterations;
+  physics_ = std::make_unique<PhysicsWorld>(physics);
+  Material ground;
+  ground.friction = 1.0;
+  add_arena_bodies(model_, *physics_, ground);
+
+  const Pose2 start{arena.robot.at_m.x(), arena.robot.at_m.y(),
+                    deg_to_rad(arena.robot.heading_deg)};
+  robot_ = std::make_unique<P3at>(*physics_, robot, start, surface_height_m(arena, arena.robot.at_m));
+  odometry_ = std::make_unique<WheelOdometry>(robot.wheels, robot.odometry, robot_->pose2(),
+                                              Rng(derive_seed(options.seed, "odometry")));
+  camera_ = std::make_unique<RgbdCamera>(robot.camera, Rng(derive_seed(options.seed, "camera")));
+  follower_ = std::make_unique<RouteFollower>(robot.controller, arena.route_m);
+  if (options.camera_enabled) {
+    renderer_ = std::make_unique<OffscreenRenderer>(robot.camera.width, robot.camera.height);
+    renderer_->add_mesh(build_arena_mesh(model_));
+  }
+  last_position_m_ = robot_->T_world_body().translation();
+
+  loop_.add_task_hz("controller", robot.controller.rate_hz, [this](std::int64_t t) { control(t); });
+  if (options.camera_enabled) {
+    loop_.add_task_hz("camera", robot.camera.rate_hz, [this](std::int64_t t) { capture(t); });
+  }
+  loop_.add_task("physics", 1, [this](std::int64_t t) { physics_tick(t); });
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::set_frame_callback(std::function<void(const CameraFrame&)> callback) {
+  on_frame_ = std::move(callback);
+}
+
+void Simulation::control(std::int64_t) {
+  const Transform T = robot_->T_world_body();
+  const double pose_values[7] = {T.translation().x(), T.translation().y(), T.translation().z(),
+                                 Eigen::Quaterniond(T.linear()).w(),
+                                 Eigen::Quaterniond(T.linear()).x(),
+                                 Eigen::Quaterniond(T.linear()).y(),
+                                 Eigen::Quaterniond(T.linear()).z()};
+  hash_bytes(pose_hash_, pose_values, sizeof pose_values);
+  if (override_) {
+    robot_->command(*override_);
+    return;
+  }
+  const Pose2 pose = options_.steer_by_ground_truth ? robot_->pose2() : odometry_->pose();
+  robot_->command(follower_->update(pose));
+}
+
+void Simulation::capture(std::int64_t) {
+  camera_->capture(*renderer_, robot_->T_world_body(), loop_.sim_time_s(), options_.camera_mode,
+                   frame_);
+  ++frames_;
+  if (on_frame_) on_frame_(frame_);
+}
+
+void Simulation::physics_tick(std::int64_t) {
+  physics_->step();
+  odometry_->update(robot_->wheel_rates(), robot_->yaw_rate_radps(), physics_->dt_s());
+  const Eigen::Vector3d p = robot_->T_world_body().translation();
+  distance_m_ += (p - last_position_m_).norm();
+  last_position_m_ = p;
+}
+
+void Simulation::step() { loop_.step(); }
+
+StopReason Simulation::check_stop() const {
+  if (stop_requested_) return StopReason::requested;
+  if (robot_->tipped_over()) return StopReason::tipped_over;
+  const Eigen::Vector3d p = robot_->T_world_body().translation();
+  const Eigen::Vector2d size = model_.arena.size_m;
+  if (p.x() < -0.2 || p.y() < -0.2 || p.x() > size.x() + 0.2 || p.y() > size.y() + 0.2 ||
+      p.z() < -0.5) {
+    return StopReason::left_arena;
+  }
+  if (!override_ && follower_->done()) return StopReason::route_completed;
+  return StopReason::running;
+}
+
+double Simulation::route_time_budget_s() const {
+  double length = 0.0;
+  Eigen::Vector2d previous = model_.arena.robot.at_m;
+  for (const Eigen::Vector2d& p : model_.arena.route_m) {
+    length += (p - previous).norm();
+    previous = p;
+  }
+  const double turning_s = 10.0 * double(model_.arena.route_m.size());
+  return 3.0 * length / params_.controller.speed_mps + turning_s + 30.0;
+}
+
+StopReason Simulation::run(double max_sim_time_s) {
+  if (model_.arena.route_m.empty() && !override_) return StopReason::no_route;
+  const auto max_ticks = static_cast<std::int64_t>(std::ceil(max_sim_time_s * loop_.tick_hz()));
+  StopReason reason = StopReason::running;
+  const std::int64_t end_tick = loop_.tick() + max_ticks;
+  while (loop_.tick() < end_tick) {
+    loop_.step();
+    reason = check_stop();
+    if (reason != StopReason::running) return reason;
+  }
+  return StopReason::timed_out;
+}
+
+}  // namespace rescue

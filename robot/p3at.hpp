@@ -1,0 +1,48 @@
+#pragma once
+// The Pioneer P3-AT in the physics world: a chassis box and four wheel cylinders on hinge
+// motors, driven skid-steer by a (v, omega) command.
+
+#include <array>
+
+#include "engine/physics_world.hpp"
+#include "engine/pose.hpp"
+#include "robot/robot_params.hpp"
+
+namespace rescue {
+
+// Wheel rates (rad/s, positive rolls the robot forwards), mean of each side's two wheels.
+struct WheelRates {
+  double left_radps = 0.0;
+  double right_radps = 0.0;
+};
+
+class P3at {
+ public:
+  // Places the robot with its wheels on the ground at `ground_z_m` below `start`.
+  P3at(PhysicsWorld& physics, const RobotParams& params, const Pose2& start, double ground_z_m);
+
+  // Sets the wheel motors for a body velocity (kinematic skid-steer model with the real track).
+  void command(const Twist& twist);
+  const Twist& last_command() const { return command_; }
+
+  Transform T_world_body() const;  // chassis centre; x forwards, y left, z up
+  Pose2 pose2() const;             // true planar pose of the chassis centre
+  Eigen::Vector3d velocity_mps() const;
+  WheelRates wheel_rates() const;
+  // Yaw rate of the chassis about its own up axis (rad/s): what a yaw gyro on it measures.
+  double yaw_rate_radps() const;
+  // True when the chassis' up axis is more than 60 deg from vertical.
+  bool tipped_over() const;
+  const RobotParams& params() const { return params_; }
+
+ private:
+  PhysicsWorld& physics_;
+  RobotParams params_;
+  BodyId chassis_ = -1;
+  // Front-left, rear-left, front-right, rear-right.
+  std::array<BodyId, 4> wheels_{};
+  std::array<JointId, 4> hinges_{};
+  Twist command_;
+};
+
+}  // namespace rescue

@@ -1,0 +1,32 @@
+#include "robot/wheel_odometry.hpp"
+
+#include <cmath>
+
+namespace rescue {
+
+WheelOdometry::WheelOdometry(const WheelParams& wheels, const OdometryParams& params,
+                             const Pose2& start, Rng rng)
+    : wheels_(wheels), params_(params), pose_(start), rng_(rng) {}
+
+void WheelOdometry::update(const WheelRates& rates, double true_yaw_rate_radps, double dt_s) {
+  const double left_m = rates.left_radps * wheels_.radius_m * dt_s;
+  const double right_m = rates.right_radps * wheels_.radius_m * dt_s;
+  double ds = 0.5 * (left_m + right_m);
+  if (params_.linear_noise > 0) ds += params_.linear_noise * std::abs(ds) * rng_.normal();
+  double dyaw = 0.0;
+  if (params_.yaw_source == YawSource::gyro) {
+    double reading = true_yaw_rate_radps + params_.gyro_bias_radps;
+    if (params_.gyro_noise_radps > 0) reading += params_.gyro_noise_radps * rng_.normal();
+    dyaw = reading * dt_s;
+  } else {
+    dyaw = (right_m - left_m) / params_.effective_track_m;
+    if (params_.angular_noise > 0) dyaw += params_.angular_noise * std::abs(dyaw) * rng_.normal();
+  }
+  const double mid_yaw = pose_.yaw_rad + 0.5 * dyaw;
+  pose_.x_m += ds * std::cos(mid_yaw);
+  pose_.y_m += ds * std::sin(mid_yaw);
+  pose_.yaw_rad = wrap_angle_rad(pose_.yaw_rad + dyaw);
+  distance_m_ += std::abs(ds);
+}
+
+}  // namespace rescue

@@ -1,0 +1,52 @@
+#pragma once
+// The compiled arena: every solid with its semantic class, instance id and exact geometry (the
+// ground truth), the victims, and builders for the render mesh and the physics bodies.
+
+#include <vector>
+
+#include "engine/labels.hpp"
+#include "engine/mesh.hpp"
+#include "engine/physics_world.hpp"
+#include "world/arena.hpp"
+#include "world/victim_figure.hpp"
+
+namespace rescue {
+
+struct ArenaSolid {
+  enum class Shape { box, wedge };
+  SemanticClass cls = SemanticClass::none;
+  int instance = 0;        // unique over the arena, also across classes
+  int element_index = -1;  // index in Arena::elements; -1 for the floor and the perimeter
+  Shape shape = Shape::box;
+  // box: placed at T_world_box with half extents (m)
+  Transform T_world_box = Transform::Identity();
+  Eigen::Vector3d half_extents_m = Eigen::Vector3d::Zero();
+  // wedge: bottom and top rings in the world frame, counter-clockwise from above; top[i] is
+  // above bottom[i] (equal where the wedge has zero height)
+  std::vector<Eigen::Vector3d> bottom_m, top_m;
+};
+
+struct VictimTruth {
+  int instance = 0;
+  int victim_index = 0;             // index in Arena::victims
+  Eigen::Vector3d position_m;       // torso centre, world frame
+  VictimFigure figure;
+};
+
+struct ArenaModel {
+  Arena arena;
+  std::vector<ArenaSolid> solids;
+  std::vector<VictimTruth> victims;
+};
+
+// Compiles a validated arena. Instance ids start at 1: the floor, then the perimeter walls,
+// then the elements in file order, then the victims.
+ArenaModel compile_arena(const Arena& arena);
+
+// One mesh with every solid and victim, each vertex labelled pack_label(class, instance).
+Mesh build_arena_mesh(const ArenaModel& model);
+
+// Adds every solid and victim as a static body.
+void add_arena_bodies(const ArenaModel& model, PhysicsWorld& physics, const Material& ground);
+
+}  // namespace rescue
