@@ -91,14 +91,15 @@ GLuint link_program(const char* vertex, const char* fragment) {
   return program;
 }
 
-// OpenGL projection for pinhole intrinsics; rows are flipped on read-back so image row 0 is
-// the top.
+// OpenGL projection for pinhole intrinsics, upside down: window row 0 (which glReadPixels
+// returns first) holds image row 0, so read-back needs no flip. The flip mirrors the winding,
+// hence glFrontFace(GL_CW).
 Eigen::Matrix4f projection_matrix(const CameraIntrinsics& k, double near_m, double far_m) {
   Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
   p(0, 0) = 2.0 * k.fx / k.width;
   p(0, 2) = 1.0 - 2.0 * k.cx / k.width;
-  p(1, 1) = 2.0 * k.fy / k.height;
-  p(1, 2) = 2.0 * k.cy / k.height - 1.0;
+  p(1, 1) = -2.0 * k.fy / k.height;
+  p(1, 2) = 1.0 - 2.0 * k.cy / k.height;
   p(2, 2) = -(far_m + near_m) / (far_m - near_m);
   p(2, 3) = -2.0 * far_m * near_m / (far_m - near_m);
   p(3, 2) = -1.0;
@@ -125,12 +126,8 @@ struct Program {
 };
 
 template <typename Pixel>
-void flip_rows_into(const std::vector<Pixel>& gl_rows, int width, int height, Image<Pixel>& out) {
-  if (out.width != width || out.height != height) out = Image<Pixel>(width, height);
-  for (int v = 0; v < height; ++v) {
-    const Pixel* src = gl_rows.data() + size_t(height - 1 - v) * width;
-    std::copy(src, src + width, out.pixels.begin() + std::ptrdiff_t(size_t(v) * width));
-  }
+void ensure_size(Image<Pixel>& image, int width, int height) {
+  if (image.width != width || image.height != height) image = Image<Pixel>(width, height);
 }
 
 }  // namespace
@@ -145,9 +142,6 @@ struct OffscreenRenderer::Impl {
   GLuint color_rb = 0, depth_value_rb = 0, label_rb = 0, z_rb = 0;
   GLuint depth_only_value_rb = 0, depth_only_z_rb = 0;
   std::vector<MeshBuffers> meshes;
-  std::vector<std::uint8_t> rgba_scratch;
-  std::vector<float> depth_scratch;
-  std::vector<std::int32_t> label_scratch;
 
   void make_current() {
     if (!OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 1, 1)) {
@@ -234,7 +228,8 @@ OffscreenRenderer::OffscreenRenderer(int width, int height, RenderSettings setti
   glDepthFunc(GL_LESS);
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
-  glFrontFace(GL_CCW);
+  glFrontFace(GL_CW);  // counter-clockwise meshes, seen through the flipped projection
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
@@ -341,33 +336,21 @@ void OffscreenRenderer::render(const CameraIntrinsics& intrinsics, const Transfo
   }
   glBindVertexArray(0);
 
-  const size_t n = size_t(r.width) * r.height;
-  r.depth_scratch.resize(n);
+  ensure_size(out.depth, r.width, r.height);
   glReadBuffer(full ? GL_COLOR_ATTACHMENT1 : GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, r.width, r.height, GL_RED, GL_FLOAT, r.depth_scratch.data());
-  flip_rows_into(r.depth_scratch, r.width, r.height, out.depth);
+  glReadPixels(0, 0, r.width, r.height, GL_RED, GL_FLOAT, out.depth.pixels.data());
   if (!full) {
     out.color = ColorImage();
     out.labels = LabelImage();
     return;
   }
-  r.label_scratch.resize(n);
+  ensure_size(out.labels, r.width, r.height);
   glReadBuffer(GL_COLOR_ATTACHMENT2);
-  glReadPixels(0, 0, r.width, r.height, GL_RED_INTEGER, GL_INT, r.label_scratch.data());
-  flip_rows_into(r.label_scratch, r.width, r.height, out.labels);
-
-  r.rgba_scratch.resize(4 * n);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, r.width, r.height, GL_RED_INTEGER, GL_INT, out.labels.pixels.data());
+  static_assert(sizeof(Rgb8) == 3, "colour pixels are read back as packed RGB");
+  ensure_size(out.color, r.width, r.height);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE, r.rgba_scratch.data());
-  if (out.color.width != r.width || out.color.height != r.height) {
-    out.color = ColorImage(r.width, r.height);
-  }
-  for (int v = 0; v < r.height; ++v) {
-    const std::uint8_t* src = r.rgba_scratch.data() + 4 * size_t(r.height - 1 - v) * r.width;
-    Rgb8* dst = out.color.pixels.data() + size_t(v) * r.width;
-    for (int u = 0; u < r.width; ++u) dst[u] = {src[4 * u], src[4 * u + 1], src[4 * u + 2]};
-  }
+  glReadPixels(0, 0, r.width, r.height, GL_RGB, GL_UNSIGNED_BYTE, out.color.pixels.data());
 }
 
 }  // namespace rescue

@@ -41,6 +41,10 @@ class RgbdCamera {
   CameraIntrinsics intrinsics_;
   Transform T_body_camera_;
   Rng rng_;
+  // Standard normal samples drawn once from rng_; each pixel's noise picks one with 16 random
+  // bits (one generator call per four pixels: the per-pixel polar method halved the mission's
+  // speed).
+  std::vector<float> normal_table_;
   RenderOutput render_;
   std::int64_t frames_ = 0;
 };

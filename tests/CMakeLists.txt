@@ -1,2 +1,27 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# One test program per unit, each run by ctest.
+set(RESCUE_TESTS
+  arena_file_test
+  fixed_rate_loop_test
+  instance_boxes_test
+  mission_test
+  point_cloud_test
+  rgbd_camera_test
+  robot_params_test
+  robot_physics_test
+  route_follower_test
+)
+foreach(name ${RESCUE_TESTS})
+  add_executable(${name} ${name}.cpp test_scenes.cpp)
+  target_link_libraries(${name} PRIVATE rescue_app GTest::gtest_main rescue_warnings)
+  target_compile_definitions(${name} PRIVATE RESCUE_TEST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+# The command line: exit codes and messages for bad input, and that nothing is written.
+add_test(NAME cli_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rescue>
+                 ${PROJECT_SOURCE_DIR}/assets)
+set_tests_properties(cli_test PROPERTIES TIMEOUT 300)

@@ -1,0 +1,29 @@
+# The two commands: `make mission` and `make test` (both install missing Debian packages first).
+BUILD_DIR ?= build
+BUILD_TYPE ?= RelWithDebInfo
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+ifeq ($(CI),true)
+  CMAKE_FLAGS += -DRESCUE_WERROR=ON
+endif
+
+.PHONY: deps build mission test bench clean
+
+deps:
+	./scripts/install-deps
+
+build: deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS)
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+mission: build
+	$(BUILD_DIR)/app/rescue mission
+
+test: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+bench: build
+	$(BUILD_DIR)/app/rescue bench
+
+clean:
+	rm -rf $(BUILD_DIR)

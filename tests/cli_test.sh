@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The command line: bad input exits 2 with one message naming the file and line, and writes
+# nothing; --help works on every command; frames are written.
+set -u
+rescue=$1
+assets=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+expect_exit() {  # expected_status description command...
+  local expected=$1 what=$2
+  shift 2
+  "$@" >"$work/stdout" 2>"$work/stderr"
+  local status=$?
+  [[ $status -eq $expected ]] || fail "$what: exit $status, expected $expected ($(cat "$work/stderr"))"
+}
+
+for cmd in mission frames bench check; do
+  expect_exit 0 "$cmd --help" "$rescue" "$cmd" --help
+  grep -q -- "--" "$work/stdout" || fail "$cmd --help printed no options"
+done
+
+printf 'format: rescue-arena/1\nname: bad\nsize: [6, -4]\nrobot: {at: [1, 1]}\ngoal: [2, 2]\n' \
+  >"$work/bad.yaml"
+expect_exit 2 "mission on a malformed arena" "$rescue" mission --arena "$work/bad.yaml" --out "$work/out"
+grep -q "bad.yaml:3: size: expected two positive lengths" "$work/stderr" ||
+  fail "message does not name file, line and field: $(cat "$work/stderr")"
+[[ $(wc -l <"$work/stderr") -eq 1 ]] || fail "expected one line of error"
+[[ ! -e "$work/out" ]] || fail "a failed mission wrote output"
+
+expect_exit 2 "missing arena file" "$rescue" mission --arena "$work/none.yaml" --out "$work/out"
+grep -q "none.yaml: cannot read the file" "$work/stderr" || fail "unreadable file not named"
+expect_exit 2 "check on a malformed arena" "$rescue" check "$work/bad.yaml"
+
+printf 'format: rescue-robot/1\n' >"$work/robot.yaml"
+expect_exit 2 "malformed robot file" "$rescue" mission --robot "$work/robot.yaml" --out "$work/out"
+grep -q "robot.yaml:1: missing required field 'name'" "$work/stderr" || fail "robot error: $(cat "$work/stderr")"
+
+expect_exit 0 "check the shipped arenas" "$rescue" check "$assets/arenas/small_6x4.yaml"
+expect_exit 0 "check the large arena" "$rescue" check "$assets/arenas/large_52x15.yaml"
+
+expect_exit 0 "frames" "$rescue" frames --out "$work/frames" --every 30 --max-frames 2 --ply
+for f in color_000000.png depth_000000.png depth_preview_000000.png class_000000.png \
+  instance_000000.png cloud_000000.ply color_000030.png frames.json; do
+  [[ -s "$work/frames/$f" ]] || fail "frames did not write $f"
+done
+[[ ! -e "$work/frames/color_000060.png" ]] || fail "--max-frames 2 wrote a third frame"
+
+if ((failures)); then
+  echo "$failures failed"
+  exit 1
+fi
+echo "cli_test: all passed"

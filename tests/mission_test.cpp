@@ -1,0 +1,77 @@
+// Scenario tests: the real mission code through the real loop on the shipped small arena.
+
+#include <gtest/gtest.h>
+
+#include "app/mission.hpp"
+#include "test_scenes.hpp"
+#include "world/arena_file.hpp"
+
+namespace rescue {
+namespace {
+
+MissionOptions small_mission() {
+  MissionOptions options;
+  options.arena_path = test::asset("arenas/small_6x4.yaml");
+  options.robot_path = test::asset("robots/p3at.yaml");
+  options.write_files = false;
+  return options;
+}
+
+TEST(Mission, SmallArenaCompletesItsRoute) {
+  const MissionResult result = run_mission(small_mission());
+  EXPECT_EQ(result.stop_reason, StopReason::route_completed) << result.report.dump(2);
+  const nlohmann::json& r = result.report;
+  EXPECT_TRUE(r["route_completed"].get<bool>());
+  EXPECT_EQ(r["waypoints_reached"], r["waypoints"]);
+  // The route is ~13 m of straight lines; the drive is that plus turning on the spot.
+  EXPECT_GT(r["distance_m"].get<double>(), 12.0);
+  EXPECT_LT(r["distance_m"].get<double>(), 18.0);
+  // The camera ran at 30 Hz throughout.
+  EXPECT_NEAR(r["frames"].get<double>(), 30.0 * r["sim_time_s"].get<double>(), 1.0);
+  // Steering by gyro odometry ends near where the odometry thinks it is.
+  EXPECT_LT(r["odometry"]["position_error_m"].get<double>(), 0.35);
+  for (const char* key : {"arena", "seed", "sim_time_s", "wall_time_s", "real_time_factor",
+                          "frames", "distance_m", "route_completed", "final_pose"}) {
+    EXPECT_TRUE(r.contains(key)) << key;
+  }
+}
+
+TEST(Mission, ReportIsWrittenAtomicallyIntoTheArenaFolder) {
+  MissionOptions options = small_mission();
+  options.write_files = true;
+  options.max_sim_time_s = 3.0;
+  options.out_dir = std::filesystem::temp_directory_path() / "rescue_mission_test";
+  std::filesystem::remove_all(options.out_dir);
+  const MissionResult result = run_mission(options);
+  EXPECT_EQ(result.stop_reason, StopReason::timed_out);
+  EXPECT_EQ(result.report_path, options.out_dir / "small_6x4" / "report.json");
+  ASSERT_TRUE(std::filesystem::exists(result.report_path));
+  size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(options.out_dir / "small_6x4")) {
+    (void)entry;
+    ++files;
+  }
+  EXPECT_EQ(files, 1u) << "no temporary file may be left behind";
+  std::filesystem::remove_all(options.out_dir);
+}
+
+TEST(Determinism, SameArenaAndSeedGiveTheSamePoseHash) {
+  // Noisy odometry steers the robot, so the seed reaches the poses.
+  RobotParams robot = test::p3at_params();
+  robot.odometry.gyro_noise_radps = 0.02;
+  robot.odometry.linear_noise = 0.05;
+  const Arena arena = load_arena_file(test::asset("arenas/small_6x4.yaml"));
+  auto hash_of = [&](std::uint64_t seed) {
+    SimulationOptions options;
+    options.seed = seed;
+    Simulation sim(arena, robot, options);
+    sim.run(20.0);
+    return sim.pose_hash();
+  };
+  const std::uint64_t first = hash_of(5);
+  EXPECT_EQ(first, hash_of(5));
+  EXPECT_NE(first, hash_of(6)) << "the seed must reach the run";
+}
+
+}  // namespace
+}  // namespace rescue
