@@ -19,8 +19,7 @@ constexpr int kMinVictimPixels = 50;
 
 std::string numbered(const char* stem, std::int64_t index, const char* extension) {
   char name[64];
-  std::snprintf(name, sizeof name, "%s_%06lld.%s", stem, static_cast<long long>(index),
-                extension);
+  std::snprintf(name, sizeof name, "%s_%06lld.%s", stem, static_cast<long long>(index), extension);
   return name;
 }
 

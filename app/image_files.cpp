@@ -25,13 +25,20 @@ void write_png(const std::filesystem::path& path, const cv::Mat& mat) {
 
 Rgb8 class_color(SemanticClass cls) {
   switch (cls) {
-    case SemanticClass::floor: return {240, 220, 40};
-    case SemanticClass::wall: return {220, 40, 40};
-    case SemanticClass::inclined_ramp: return {40, 80, 230};
-    case SemanticClass::flat_ramp: return {240, 120, 200};
-    case SemanticClass::victim: return {40, 200, 60};
-    case SemanticClass::robot: return {128, 128, 128};
-    default: return {0, 0, 0};
+    case SemanticClass::floor:
+      return {240, 220, 40};
+    case SemanticClass::wall:
+      return {220, 40, 40};
+    case SemanticClass::inclined_ramp:
+      return {40, 80, 230};
+    case SemanticClass::flat_ramp:
+      return {240, 120, 200};
+    case SemanticClass::victim:
+      return {40, 200, 60};
+    case SemanticClass::robot:
+      return {128, 128, 128};
+    default:
+      return {0, 0, 0};
   }
 }
 

@@ -38,12 +38,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   mission_cmd->add_option("--robot", mission.robot_path, "Robot file (rescue-robot/1 YAML)")
       ->capture_default_str();
-  mission_cmd->add_option("--out", mission.out_dir, "Output folder; the report goes to OUT/<arena>/")
+  mission_cmd
+      ->add_option("--out", mission.out_dir, "Output folder; the report goes to OUT/<arena>/")
       ->capture_default_str();
   mission_cmd->add_option("--seed", mission.seed, "Seed for sensor and odometry noise")
       ->capture_default_str();
-  mission_cmd->add_option("--max-time", mission.max_sim_time_s,
-                          "Simulated seconds before giving up (0: from the route's length)")
+  mission_cmd
+      ->add_option("--max-time", mission.max_sim_time_s,
+                   "Simulated seconds before giving up (0: from the route's length)")
       ->check(CLI::NonNegativeNumber);
   mission_cmd->add_flag("--steer-by-truth", mission.steer_by_ground_truth,
                         "Steer by the true pose instead of wheel odometry");
@@ -88,7 +90,8 @@ int main(int argc, char** argv) {
     if (*mission_cmd) {
       const MissionResult result = run_mission(mission);
       std::cout << mission_summary(result.report);
-      if (!result.report_path.empty()) std::cout << "  report: " << result.report_path.string() << "\n";
+      if (!result.report_path.empty())
+        std::cout << "  report: " << result.report_path.string() << "\n";
       return result.stop_reason == StopReason::route_completed ? 0 : kExitIncomplete;
     }
     if (*frames_cmd) {

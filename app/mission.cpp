@@ -97,9 +97,9 @@ std::string mission_summary(const nlohmann::json& r) {
   s.precision(2);
   s << "arena " << r["arena"].get<std::string>() << ", seed " << r["seed"].get<std::uint64_t>()
     << "\n";
-  s << "  route: " << r["waypoints_reached"].get<size_t>() << " of "
-    << r["waypoints"].get<size_t>() << " waypoints, " << r["stop_reason"].get<std::string>()
-    << ", " << r["distance_m"].get<double>() << " m driven\n";
+  s << "  route: " << r["waypoints_reached"].get<size_t>() << " of " << r["waypoints"].get<size_t>()
+    << " waypoints, " << r["stop_reason"].get<std::string>() << ", "
+    << r["distance_m"].get<double>() << " m driven\n";
   const auto& p = r["final_pose"];
   s << "  final pose: x " << p["x_m"].get<double>() << " m, y " << p["y_m"].get<double>()
     << " m, yaw " << p["yaw_deg"].get<double>() << " deg; odometry error "

@@ -7,13 +7,20 @@ namespace rescue {
 
 std::string_view stop_reason_name(StopReason reason) {
   switch (reason) {
-    case StopReason::running: return "running";
-    case StopReason::route_completed: return "route_completed";
-    case StopReason::timed_out: return "timed_out";
-    case StopReason::tipped_over: return "tipped_over";
-    case StopReason::left_arena: return "left_arena";
-    case StopReason::no_route: return "no_route";
-    case StopReason::requested: return "requested";
+    case StopReason::running:
+      return "running";
+    case StopReason::route_completed:
+      return "route_completed";
+    case StopReason::timed_out:
+      return "timed_out";
+    case StopReason::tipped_over:
+      return "tipped_over";
+    case StopReason::left_arena:
+      return "left_arena";
+    case StopReason::no_route:
+      return "no_route";
+    case StopReason::requested:
+      return "requested";
   }
   return "unknown";
 }
@@ -40,7 +47,8 @@ Simulation::Simulation(const Arena& arena, const RobotParams& robot,
 
   const Pose2 start{arena.robot.at_m.x(), arena.robot.at_m.y(),
                     deg_to_rad(arena.robot.heading_deg)};
-  robot_ = std::make_unique<P3at>(*physics_, robot, start, surface_height_m(arena, arena.robot.at_m));
+  robot_ =
+      std::make_unique<P3at>(*physics_, robot, start, surface_height_m(arena, arena.robot.at_m));
   odometry_ = std::make_unique<WheelOdometry>(robot.wheels, robot.odometry, robot_->pose2(),
                                               Rng(derive_seed(options.seed, "odometry")));
   camera_ = std::make_unique<RgbdCamera>(robot.camera, Rng(derive_seed(options.seed, "camera")));
@@ -66,7 +74,9 @@ void Simulation::set_frame_callback(std::function<void(const CameraFrame&)> call
 
 void Simulation::control(std::int64_t) {
   const Transform T = robot_->T_world_body();
-  const double pose_values[7] = {T.translation().x(), T.translation().y(), T.translation().z(),
+  const double pose_values[7] = {T.translation().x(),
+                                 T.translation().y(),
+                                 T.translation().z(),
                                  Eigen::Quaterniond(T.linear()).w(),
                                  Eigen::Quaterniond(T.linear()).x(),
                                  Eigen::Quaterniond(T.linear()).y(),
@@ -95,7 +105,9 @@ void Simulation::physics_tick(std::int64_t) {
   last_position_m_ = p;
 }
 
-void Simulation::step() { loop_.step(); }
+void Simulation::step() {
+  loop_.step();
+}
 
 StopReason Simulation::check_stop() const {
   if (stop_requested_) return StopReason::requested;

@@ -23,8 +23,8 @@ void write_file_atomic(const std::filesystem::path& path, std::span<const std::b
       path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
   std::FILE* file = std::fopen(tmp.c_str(), "wb");
   if (!file) fail(std::strerror(errno));
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size() &&
-                       std::fflush(file) == 0;
+  const bool written =
+      std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size() && std::fflush(file) == 0;
   const int saved_errno = errno;
   if (std::fclose(file) != 0 || !written) {
     std::remove(tmp.c_str());

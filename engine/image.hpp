@@ -14,7 +14,8 @@ struct Image {
   std::vector<Pixel> pixels;  // width * height, row-major
 
   Image() = default;
-  Image(int w, int h, Pixel fill = Pixel{}) : width(w), height(h), pixels(std::size_t(w) * h, fill) {}
+  Image(int w, int h, Pixel fill = Pixel{})
+      : width(w), height(h), pixels(std::size_t(w) * h, fill) {}
   Pixel& at(int u, int v) { return pixels[std::size_t(v) * width + u]; }
   const Pixel& at(int u, int v) const { return pixels[std::size_t(v) * width + u]; }
   bool empty() const { return pixels.empty(); }

@@ -25,7 +25,9 @@ constexpr std::int32_t pack_label(SemanticClass cls, int instance) {
 constexpr SemanticClass label_class(std::int32_t label) {
   return static_cast<SemanticClass>(label >> 16);
 }
-constexpr int label_instance(std::int32_t label) { return label & 0xFFFF; }
+constexpr int label_instance(std::int32_t label) {
+  return label & 0xFFFF;
+}
 
 std::string_view class_name(SemanticClass cls);
 std::optional<SemanticClass> class_from_name(std::string_view name);

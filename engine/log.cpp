@@ -10,8 +10,12 @@ std::atomic<LogLevel> g_level{LogLevel::info};
 constexpr const char* kPrefix[] = {"debug", "info", "warning", "error"};
 }  // namespace
 
-void set_log_level(LogLevel level) { g_level = level; }
-LogLevel log_level() { return g_level; }
+void set_log_level(LogLevel level) {
+  g_level = level;
+}
+LogLevel log_level() {
+  return g_level;
+}
 
 void log(LogLevel level, std::string_view message) {
   if (level < g_level || level == LogLevel::quiet) return;

@@ -1,8 +1,8 @@
 #include "engine/offscreen_renderer.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/glcorearb.h>
+#include <GL/osmesa.h>
 
 #include <array>
 #include <stdexcept>
@@ -239,8 +239,8 @@ OffscreenRenderer::~OffscreenRenderer() {
     glDeleteBuffers(1, &m.vbo);
     glDeleteVertexArrays(1, &m.vao);
   }
-  const GLuint rbs[] = {impl_->color_rb, impl_->depth_value_rb, impl_->label_rb, impl_->z_rb,
-                        impl_->depth_only_value_rb, impl_->depth_only_z_rb};
+  const GLuint rbs[] = {impl_->color_rb, impl_->depth_value_rb,      impl_->label_rb,
+                        impl_->z_rb,     impl_->depth_only_value_rb, impl_->depth_only_z_rb};
   glDeleteRenderbuffers(6, rbs);
   glDeleteFramebuffers(1, &impl_->full_fbo);
   glDeleteFramebuffers(1, &impl_->depth_fbo);
@@ -282,10 +282,16 @@ void OffscreenRenderer::set_mesh_pose(int mesh_id, const Transform& T_world_mesh
   impl_->meshes.at(size_t(mesh_id)).T_world_mesh = T_world_mesh.matrix().cast<float>();
 }
 
-void OffscreenRenderer::set_settings(const RenderSettings& settings) { impl_->settings = settings; }
+void OffscreenRenderer::set_settings(const RenderSettings& settings) {
+  impl_->settings = settings;
+}
 
-int OffscreenRenderer::width() const { return impl_->width; }
-int OffscreenRenderer::height() const { return impl_->height; }
+int OffscreenRenderer::width() const {
+  return impl_->width;
+}
+int OffscreenRenderer::height() const {
+  return impl_->height;
+}
 
 std::string OffscreenRenderer::gl_description() const {
   impl_->make_current();
@@ -305,8 +311,8 @@ void OffscreenRenderer::render(const CameraIntrinsics& intrinsics, const Transfo
   Transform T_gl_optical = Transform::Identity();
   T_gl_optical.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
   const Eigen::Matrix4f view = (T_gl_optical * T_world_camera.inverse()).matrix().cast<float>();
-  const Eigen::Matrix4f projection = projection_matrix(intrinsics, r.settings.near_m,
-                                                       r.settings.far_m);
+  const Eigen::Matrix4f projection =
+      projection_matrix(intrinsics, r.settings.near_m, r.settings.far_m);
   const bool full = mode == RenderMode::color_depth_label;
   const Program& program = full ? r.full : r.depth;
   glBindFramebuffer(GL_FRAMEBUFFER, full ? r.full_fbo : r.depth_fbo);

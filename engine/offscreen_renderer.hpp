@@ -45,8 +45,8 @@ class OffscreenRenderer {
 
   // Renders the scene seen by a camera at T_world_camera (optical frame: z forward, y down).
   // The intrinsics' size must equal the renderer's. Reuses the buffers in `out`.
-  void render(const CameraIntrinsics& intrinsics, const Transform& T_world_camera,
-              RenderMode mode, RenderOutput& out);
+  void render(const CameraIntrinsics& intrinsics, const Transform& T_world_camera, RenderMode mode,
+              RenderOutput& out);
 
   int width() const;
   int height() const;

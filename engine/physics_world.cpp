@@ -11,13 +11,15 @@ namespace {
 btVector3 to_bt(const Eigen::Vector3d& v) {
   return {btScalar(v.x()), btScalar(v.y()), btScalar(v.z())};
 }
-Eigen::Vector3d from_bt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d from_bt(const btVector3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 btTransform to_bt(const Transform& T) {
   const Eigen::Quaterniond q(T.linear());
-  return btTransform(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()),
-                                  btScalar(q.w())),
-                     to_bt(T.translation()));
+  return btTransform(
+      btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
+      to_bt(T.translation()));
 }
 
 Transform from_bt(const btTransform& t) {
@@ -42,8 +44,8 @@ struct PhysicsWorld::Impl {
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   std::vector<std::unique_ptr<btHingeConstraint>> hinges;
 
-  BodyId add_body(std::unique_ptr<btCollisionShape> shape, const btTransform& pose,
-                  double mass_kg, const Material& material) {
+  BodyId add_body(std::unique_ptr<btCollisionShape> shape, const btTransform& pose, double mass_kg,
+                  const Material& material) {
     btVector3 inertia(0, 0, 0);
     if (mass_kg > 0) shape->calculateLocalInertia(btScalar(mass_kg), inertia);
     auto state = std::make_unique<btDefaultMotionState>(pose);
@@ -129,9 +131,9 @@ JointId PhysicsWorld::add_hinge(BodyId a, BodyId b, const Eigen::Vector3d& pivot
                                 const Eigen::Vector3d& axis_in_a,
                                 const Eigen::Vector3d& pivot_in_b_m,
                                 const Eigen::Vector3d& axis_in_b) {
-  auto hinge = std::make_unique<btHingeConstraint>(impl_->body(a), impl_->body(b),
-                                                   to_bt(pivot_in_a_m), to_bt(pivot_in_b_m),
-                                                   to_bt(axis_in_a), to_bt(axis_in_b));
+  auto hinge =
+      std::make_unique<btHingeConstraint>(impl_->body(a), impl_->body(b), to_bt(pivot_in_a_m),
+                                          to_bt(pivot_in_b_m), to_bt(axis_in_a), to_bt(axis_in_b));
   impl_->world.addConstraint(hinge.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
   impl_->hinges.push_back(std::move(hinge));
   return JointId(impl_->hinges.size()) - 1;
@@ -170,7 +172,11 @@ void PhysicsWorld::step() {
   impl_->world.stepSimulation(btScalar(dt_s()), 0, btScalar(dt_s()));
 }
 
-double PhysicsWorld::dt_s() const { return 1.0 / impl_->settings.tick_hz; }
-const PhysicsSettings& PhysicsWorld::settings() const { return impl_->settings; }
+double PhysicsWorld::dt_s() const {
+  return 1.0 / impl_->settings.tick_hz;
+}
+const PhysicsSettings& PhysicsWorld::settings() const {
+  return impl_->settings;
+}
 
 }  // namespace rescue

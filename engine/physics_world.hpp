@@ -43,8 +43,8 @@ class PhysicsWorld {
   BodyId add_dynamic_box(const Transform& T_world_box, const Eigen::Vector3d& half_extents_m,
                          double mass_kg, const Material& material);
   // A moving cylinder whose axis is the body's local y axis (a wheel).
-  BodyId add_dynamic_cylinder(const Transform& T_world_body, double radius_m,
-                              double half_width_m, double mass_kg, const Material& material);
+  BodyId add_dynamic_cylinder(const Transform& T_world_body, double radius_m, double half_width_m,
+                              double mass_kg, const Material& material);
 
   // A hinge between two bodies; pivots and axes are given in each body's frame. Collisions
   // between the two bodies are disabled.
@@ -56,7 +56,7 @@ class PhysicsWorld {
   // Rate of b relative to a about the hinge axis (rad/s).
   double hinge_rate_rad_s(JointId joint) const;
 
-  Transform body_pose(BodyId body) const;                     // T_world_body
+  Transform body_pose(BodyId body) const;                       // T_world_body
   Eigen::Vector3d body_linear_velocity_mps(BodyId body) const;  // world frame
   Eigen::Vector3d body_angular_velocity_radps(BodyId body) const;
 

@@ -26,8 +26,12 @@ double wrap_angle_rad(double angle_rad);
 
 // Degrees to radians and back.
 constexpr double kPi = 3.14159265358979323846;
-constexpr double deg_to_rad(double deg) { return deg * kPi / 180.0; }
-constexpr double rad_to_deg(double rad) { return rad * 180.0 / kPi; }
+constexpr double deg_to_rad(double deg) {
+  return deg * kPi / 180.0;
+}
+constexpr double rad_to_deg(double rad) {
+  return rad * 180.0 / kPi;
+}
 
 // Heading (rad) of a transform's x axis projected on the floor plane.
 double yaw_of(const Transform& T_world_body);

@@ -56,8 +56,8 @@ double read_number(const YAML::Node& node, const std::string& source, const std:
     double value = 0.0;
     if (YAML::convert<double>::decode(node, value) && std::isfinite(value)) return value;
   }
-  throw ConfigError(config_error_text(source, node, field,
-                                      "expected a finite number, got " + shown(node)));
+  throw ConfigError(
+      config_error_text(source, node, field, "expected a finite number, got " + shown(node)));
 }
 
 Eigen::VectorXd read_numbers(const YAML::Node& node, const std::string& source,
@@ -89,7 +89,9 @@ void FieldReader::fail(const std::string& key, const std::string& expected) cons
   throw ConfigError(config_error_text(source_, at, field_path(key), expected));
 }
 
-bool FieldReader::has(const std::string& key) const { return static_cast<bool>(map_[key]); }
+bool FieldReader::has(const std::string& key) const {
+  return static_cast<bool>(map_[key]);
+}
 
 YAML::Node FieldReader::required(const std::string& key) {
   read_.insert(key);
@@ -99,7 +101,9 @@ YAML::Node FieldReader::required(const std::string& key) {
   return value;
 }
 
-YAML::Node FieldReader::node(const std::string& key) { return required(key); }
+YAML::Node FieldReader::node(const std::string& key) {
+  return required(key);
+}
 
 double FieldReader::number(const std::string& key) {
   return read_number(required(key), source_, field_path(key));
@@ -111,7 +115,8 @@ double FieldReader::number_or(const std::string& key, double fallback) {
 
 double FieldReader::positive(const std::string& key) {
   const double value = number(key);
-  if (!(value > 0.0)) fail(key, "expected a positive number, got " + shown(std::as_const(map_)[key]));
+  if (!(value > 0.0))
+    fail(key, "expected a positive number, got " + shown(std::as_const(map_)[key]));
   return value;
 }
 

@@ -12,7 +12,7 @@ struct InstanceBox {
   int instance = 0;
   int u_min = 0, v_min = 0;  // inclusive pixel bounds
   int u_max = 0, v_max = 0;
-  int pixels = 0;            // visible pixels of the instance
+  int pixels = 0;  // visible pixels of the instance
 };
 
 // Boxes of every instance of class `cls` with at least `min_pixels` visible pixels, sorted by

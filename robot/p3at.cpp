@@ -8,15 +8,13 @@ namespace {
 constexpr bool kLeftSide[4] = {true, true, false, false};
 }
 
-P3at::P3at(PhysicsWorld& physics, const RobotParams& params, const Pose2& start,
-           double ground_z_m)
+P3at::P3at(PhysicsWorld& physics, const RobotParams& params, const Pose2& start, double ground_z_m)
     : physics_(physics), params_(params) {
   const ChassisParams& c = params.chassis;
   const WheelParams& w = params.wheels;
   const double chassis_z = c.clearance_m + 0.5 * c.size_m.z();
-  const Transform T_world_start =
-      make_transform(Eigen::Vector3d(start.x_m, start.y_m, ground_z_m + chassis_z), 0, 0,
-                     start.yaw_rad);
+  const Transform T_world_start = make_transform(
+      Eigen::Vector3d(start.x_m, start.y_m, ground_z_m + chassis_z), 0, 0, start.yaw_rad);
   Material chassis_material;
   chassis_material.friction = 0.5;
   chassis_ = physics.add_dynamic_box(T_world_start, 0.5 * c.size_m, c.mass_kg, chassis_material);
@@ -30,8 +28,8 @@ P3at::P3at(PhysicsWorld& physics, const RobotParams& params, const Pose2& start,
     const Eigen::Vector3d pivot_in_chassis(xs[i], y, w.radius_m - chassis_z);
     Transform T_world_wheel = T_world_start;
     T_world_wheel.translation() = T_world_start * pivot_in_chassis;
-    wheels_[size_t(i)] = physics.add_dynamic_cylinder(T_world_wheel, w.radius_m, 0.5 * w.width_m,
-                                                      w.mass_kg, tyre);
+    wheels_[size_t(i)] =
+        physics.add_dynamic_cylinder(T_world_wheel, w.radius_m, 0.5 * w.width_m, w.mass_kg, tyre);
     // The cylinder's axis is its local y, parallel to the chassis' y: rotation about +y rolls
     // the wheel forwards.
     hinges_[size_t(i)] =
@@ -51,14 +49,18 @@ void P3at::command(const Twist& twist) {
   }
 }
 
-Transform P3at::T_world_body() const { return physics_.body_pose(chassis_); }
+Transform P3at::T_world_body() const {
+  return physics_.body_pose(chassis_);
+}
 
 Pose2 P3at::pose2() const {
   const Transform T = T_world_body();
   return Pose2{T.translation().x(), T.translation().y(), yaw_of(T)};
 }
 
-Eigen::Vector3d P3at::velocity_mps() const { return physics_.body_linear_velocity_mps(chassis_); }
+Eigen::Vector3d P3at::velocity_mps() const {
+  return physics_.body_linear_velocity_mps(chassis_);
+}
 
 WheelRates P3at::wheel_rates() const {
   WheelRates rates;

@@ -41,8 +41,8 @@ void RgbdCamera::apply_sensor_model(DepthImage& depth) {
   }
 }
 
-void RgbdCamera::capture(OffscreenRenderer& renderer, const Transform& T_world_body,
-                         double time_s, RenderMode mode, CameraFrame& frame) {
+void RgbdCamera::capture(OffscreenRenderer& renderer, const Transform& T_world_body, double time_s,
+                         RenderMode mode, CameraFrame& frame) {
   frame.index = frames_++;
   frame.time_s = time_s;
   frame.T_world_camera = T_world_body * T_body_camera_;

@@ -12,12 +12,12 @@
 namespace rescue {
 
 struct CameraFrame {
-  std::int64_t index = 0;  // frames captured so far by this camera
-  double time_s = 0.0;     // simulated time of capture
+  std::int64_t index = 0;                            // frames captured so far by this camera
+  double time_s = 0.0;                               // simulated time of capture
   Transform T_world_camera = Transform::Identity();  // true optical frame (z fwd, y down)
-  ColorImage color;        // empty for a depth-only capture
-  DepthImage depth;        // noisy metres; 0 outside [min_range, max_range] or nothing hit
-  LabelImage labels;       // exact packed labels; empty for a depth-only capture
+  ColorImage color;                                  // empty for a depth-only capture
+  DepthImage depth;   // noisy metres; 0 outside [min_range, max_range] or nothing hit
+  LabelImage labels;  // exact packed labels; empty for a depth-only capture
 };
 
 class RgbdCamera {

@@ -8,8 +8,8 @@ namespace {
 
 void require_divides(FieldReader& r, const std::string& key, int rate_hz, int tick_hz) {
   if (tick_hz % rate_hz != 0) {
-    r.fail(key, "expected a rate that divides the physics tick rate of " +
-                    std::to_string(tick_hz) + " Hz, got " + std::to_string(rate_hz));
+    r.fail(key, "expected a rate that divides the physics tick rate of " + std::to_string(tick_hz) +
+                    " Hz, got " + std::to_string(rate_hz));
   }
 }
 
@@ -43,8 +43,9 @@ RobotParams parse_node(const YAML::Node& root, const std::string& source) {
   p.wheels.max_torque_nm = wheels.positive("max_torque");
   wheels.finish();
   if (p.wheels.track_m - p.wheels.width_m < p.chassis.size_m.y()) {
-    top.fail("wheels", "the wheels overlap the chassis: track - width must exceed the chassis "
-                       "width");
+    top.fail("wheels",
+             "the wheels overlap the chassis: track - width must exceed the chassis "
+             "width");
   }
 
   FieldReader odometry = top.map("odometry");

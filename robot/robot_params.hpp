@@ -37,8 +37,8 @@ struct OdometryParams {
   // wheel speeds say (lateral slip), so the effective track is wider than the real one; it is
   // calibrated by in-place turns (tests/robot_physics_test).
   double effective_track_m = 0.60;
-  double linear_noise = 0.0;   // sigma of the per-step distance error, share of the distance
-  double angular_noise = 0.0;  // wheels: sigma of the per-step yaw error, share of the increment
+  double linear_noise = 0.0;      // sigma of the per-step distance error, share of the distance
+  double angular_noise = 0.0;     // wheels: sigma of the per-step yaw error, share of the increment
   double gyro_noise_radps = 0.0;  // gyro: white noise sigma of each reading (rad/s)
   double gyro_bias_radps = 0.0;   // gyro: constant bias (rad/s)
 };
@@ -46,9 +46,9 @@ struct OdometryParams {
 struct ControllerParams {
   int rate_hz = 30;
   double speed_mps = 0.2;
-  double heading_gain = 1.5;         // yaw rate (rad/s) per rad of heading error
+  double heading_gain = 1.5;  // yaw rate (rad/s) per rad of heading error
   double max_turn_rate_radps = 0.8;
-  double min_turn_rate_radps = 0.15; // below this a skid-steer robot does not turn at all
+  double min_turn_rate_radps = 0.15;  // below this a skid-steer robot does not turn at all
   double turn_in_place_above_deg = 25.0;
   double waypoint_tolerance_m = 0.12;
 };

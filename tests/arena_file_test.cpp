@@ -15,17 +15,17 @@ namespace rescue {
 namespace {
 
 const std::string kValid =
-    "format: rescue-arena/1\n"                                                // 1
-    "name: t\n"                                                               // 2
-    "size: [6.0, 4.0]\n"                                                      // 3
-    "elements:\n"                                                             // 4
-    "  - wall: {from: [2.4, 0.0], to: [2.4, 2.4]}\n"                          // 5
-    "  - inclined_ramp: {at: [1.8, 3.0], size: [1.2, 1.2], rise: 0.339}\n"    // 6
-    "victims:\n"                                                              // 7
-    "  - {at: [5.3, 3.4], heading: 30, pose: lying}\n"                        // 8
-    "robot: {at: [0.6, 0.6], heading: 0}\n"                                   // 9
-    "route: [[0.6, 0.6], [1.2, 1.2]]\n"                                       // 10
-    "goal: [5.4, 3.4]\n";                                                     // 11
+    "format: rescue-arena/1\n"                                              // 1
+    "name: t\n"                                                             // 2
+    "size: [6.0, 4.0]\n"                                                    // 3
+    "elements:\n"                                                           // 4
+    "  - wall: {from: [2.4, 0.0], to: [2.4, 2.4]}\n"                        // 5
+    "  - inclined_ramp: {at: [1.8, 3.0], size: [1.2, 1.2], rise: 0.339}\n"  // 6
+    "victims:\n"                                                            // 7
+    "  - {at: [5.3, 3.4], heading: 30, pose: lying}\n"                      // 8
+    "robot: {at: [0.6, 0.6], heading: 0}\n"                                 // 9
+    "route: [[0.6, 0.6], [1.2, 1.2]]\n"                                     // 10
+    "goal: [5.4, 3.4]\n";                                                   // 11
 
 std::string replaced(const std::string& text, const std::string& from, const std::string& to) {
   std::string result = text;
@@ -98,8 +98,8 @@ TEST(ArenaFile, CompiledArenaCarriesGroundTruth) {
   EXPECT_EQ(model.victims[0].instance, 8);
   EXPECT_NEAR(model.victims[0].position_m.x(), 5.3 + 0.8 * 0.16 * std::cos(deg_to_rad(30)), 1e-9);
   // A victim on a ramp or platform stands on its surface.
-  const Arena raised = parse_arena(replaced(kValid, "[5.3, 3.4], heading: 30", "[2.1, 3.0]"),
-                                   "t.yaml");
+  const Arena raised =
+      parse_arena(replaced(kValid, "[5.3, 3.4], heading: 30", "[2.1, 3.0]"), "t.yaml");
   EXPECT_NEAR(compile_arena(raised).victims[0].figure.T_world_figure.translation().z(),
               0.339 * (0.3 / 1.2 + 0.5), 1e-9);
 }
@@ -115,8 +115,7 @@ TEST(ArenaFile, MalformedFilesGiveOneClearMessage) {
       {"missing key", replaced(kValid, "goal: [5.4, 3.4]\n", ""),
        "bad.yaml:1: missing required field 'goal'"},
       {"unknown key", kValid + "colour: red\n", "bad.yaml:12: colour: unknown field"},
-      {"unknown element key",
-       replaced(kValid, "to: [2.4, 2.4]}", "to: [2.4, 2.4], hight: 2}"),
+      {"unknown element key", replaced(kValid, "to: [2.4, 2.4]}", "to: [2.4, 2.4], hight: 2}"),
        "bad.yaml:5: elements[0].wall.hight: unknown field"},
       {"unknown element", replaced(kValid, "- wall:", "- door:"),
        "bad.yaml:5: elements[0]: unknown element 'door'"},

@@ -20,8 +20,8 @@ RobotParams camera_params(bool noise) {
 CameraFrame capture(Simulation& sim) {
   CameraFrame frame;
   RgbdCamera camera(sim.robot_params().camera, Rng(7));
-  camera.capture(*sim.renderer(), sim.robot().T_world_body(), 0.0,
-                 RenderMode::color_depth_label, frame);
+  camera.capture(*sim.renderer(), sim.robot().T_world_body(), 0.0, RenderMode::color_depth_label,
+                 frame);
   return frame;
 }
 

@@ -66,8 +66,7 @@ TEST(RobotPhysics, ClosedLoopTurnReachesCommandedHeading) {
     for (int i = 0; i < 240 * 20; ++i) {
       if (i % (240 / params.controller.rate_hz) == 0) {
         const double error = wrap_angle_rad(target - sim.robot().pose2().yaw_rad);
-        sim.set_command_override(
-            Twist{0.0, RouteFollower::turn_rate(params.controller, error)});
+        sim.set_command_override(Twist{0.0, RouteFollower::turn_rate(params.controller, error)});
       }
       sim.step();
     }

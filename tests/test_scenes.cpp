@@ -8,7 +8,9 @@ std::filesystem::path asset(const std::string& relative) {
   return std::filesystem::path(RESCUE_TEST_ASSETS) / relative;
 }
 
-RobotParams p3at_params() { return load_robot_params(asset("robots/p3at.yaml")); }
+RobotParams p3at_params() {
+  return load_robot_params(asset("robots/p3at.yaml"));
+}
 
 Arena flat_arena() {
   return parse_arena(
@@ -29,11 +31,13 @@ Arena ramp_arena() {
 
 Arena wall_arena(double wall_x_m) {
   const std::string x = std::to_string(wall_x_m);
-  return parse_arena("format: rescue-arena/1\nname: wall\nsize: [20, 10]\nperimeter: false\n"
-                     "elements:\n  - wall: {from: [" + x + ", 0.5], to: [" + x +
-                         ", 9.5], height: 2.0}\n"
-                         "robot: {at: [1, 5], heading: 0}\ngoal: [1, 1]\n",
-                     "wall");
+  return parse_arena(
+      "format: rescue-arena/1\nname: wall\nsize: [20, 10]\nperimeter: false\n"
+      "elements:\n  - wall: {from: [" +
+          x + ", 0.5], to: [" + x +
+          ", 9.5], height: 2.0}\n"
+          "robot: {at: [1, 5], heading: 0}\ngoal: [1, 1]\n",
+      "wall");
 }
 
 }  // namespace rescue::test

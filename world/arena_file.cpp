@@ -153,15 +153,15 @@ void check_robot_start(FieldReader& r, const Arena& arena, const ArenaCheckOptio
   }
   for (size_t i = 0; i < arena.elements.size(); ++i) {
     if (distance_to_element(arena.elements[i], p) < radius) {
-      r.fail("at", "the robot start " + point_text(p) + " overlaps elements[" +
-                       std::to_string(i) + "] (" + element_kind(arena.elements[i]) + ", line " +
+      r.fail("at", "the robot start " + point_text(p) + " overlaps elements[" + std::to_string(i) +
+                       "] (" + element_kind(arena.elements[i]) + ", line " +
                        std::to_string(elements_node[i].Mark().line + 1) + ")");
     }
   }
   for (size_t i = 0; i < arena.victims.size(); ++i) {
     if ((arena.victims[i].at_m - p).norm() < radius + 0.5 * arena.victims[i].height_m) {
-      r.fail("at", "the robot start " + point_text(p) + " overlaps victims[" + std::to_string(i) +
-                       "]");
+      r.fail("at",
+             "the robot start " + point_text(p) + " overlaps victims[" + std::to_string(i) + "]");
     }
   }
 }
@@ -197,8 +197,9 @@ Arena parse_arena_node(const YAML::Node& root, const std::string& source,
     const std::string path = "elements[" + std::to_string(i) + "]";
     const YAML::Node item = elements[i];
     if (!item.IsMap() || item.size() != 1) {
-      throw ConfigError(config_error_text(
-          source, item, path, "expected one of {wall: ...}, {inclined_ramp: ...}, {flat_ramp: ...}"));
+      throw ConfigError(
+          config_error_text(source, item, path,
+                            "expected one of {wall: ...}, {inclined_ramp: ...}, {flat_ramp: ...}"));
     }
     const std::string kind = item.begin()->first.Scalar();
     FieldReader fields(item.begin()->second, source, path + "." + kind);
@@ -209,9 +210,9 @@ Arena parse_arena_node(const YAML::Node& root, const std::string& source,
     } else if (kind == "flat_ramp") {
       arena.elements.emplace_back(read_flat_ramp(fields, arena));
     } else {
-      throw ConfigError(config_error_text(source, item.begin()->first, path,
-                                          "unknown element '" + kind +
-                                              "' (expected wall, inclined_ramp or flat_ramp)"));
+      throw ConfigError(config_error_text(
+          source, item.begin()->first, path,
+          "unknown element '" + kind + "' (expected wall, inclined_ramp or flat_ramp)"));
     }
   }
 
@@ -264,7 +265,9 @@ std::string num(double value) {
   return std::string(buffer, result.ptr);
 }
 
-std::string vec(const Eigen::Vector2d& v) { return "[" + num(v.x()) + ", " + num(v.y()) + "]"; }
+std::string vec(const Eigen::Vector2d& v) {
+  return "[" + num(v.x()) + ", " + num(v.y()) + "]";
+}
 
 }  // namespace
 

@@ -12,31 +12,34 @@ ArenaSolid wall_solid(const Eigen::Vector2d& from, const Eigen::Vector2d& to, do
   const Eigen::Vector2d mid = 0.5 * (from + to);
   ArenaSolid solid;
   solid.cls = SemanticClass::wall;
-  solid.T_world_box =
-      make_transform(Eigen::Vector3d(mid.x(), mid.y(), 0.5 * height_m), 0, 0,
-                     std::atan2(d.y(), d.x()));
+  solid.T_world_box = make_transform(Eigen::Vector3d(mid.x(), mid.y(), 0.5 * height_m), 0, 0,
+                                     std::atan2(d.y(), d.x()));
   // Extended by half the thickness at each end so that walls meeting at a corner close it.
   solid.half_extents_m = {0.5 * (d.norm() + thickness_m), 0.5 * thickness_m, 0.5 * height_m};
   return solid;
 }
 
-ArenaSolid platform_solid(const Eigen::Vector2d& at, const Eigen::Vector2d& size,
-                          double height_m, double heading_deg) {
+ArenaSolid platform_solid(const Eigen::Vector2d& at, const Eigen::Vector2d& size, double height_m,
+                          double heading_deg) {
   ArenaSolid solid;
-  solid.T_world_box =
-      make_transform(Eigen::Vector3d(at.x(), at.y(), 0.5 * height_m), 0, 0,
-                     deg_to_rad(heading_deg));
+  solid.T_world_box = make_transform(Eigen::Vector3d(at.x(), at.y(), 0.5 * height_m), 0, 0,
+                                     deg_to_rad(heading_deg));
   solid.half_extents_m = {0.5 * size.x(), 0.5 * size.y(), 0.5 * height_m};
   return solid;
 }
 
 Color color_of(SemanticClass cls) {
   switch (cls) {
-    case SemanticClass::floor: return {0.62f, 0.58f, 0.50f};
-    case SemanticClass::wall: return {0.85f, 0.80f, 0.70f};
-    case SemanticClass::inclined_ramp: return {0.70f, 0.52f, 0.32f};
-    case SemanticClass::flat_ramp: return {0.55f, 0.42f, 0.28f};
-    default: return {0.5f, 0.5f, 0.5f};
+    case SemanticClass::floor:
+      return {0.62f, 0.58f, 0.50f};
+    case SemanticClass::wall:
+      return {0.85f, 0.80f, 0.70f};
+    case SemanticClass::inclined_ramp:
+      return {0.70f, 0.52f, 0.32f};
+    case SemanticClass::flat_ramp:
+      return {0.55f, 0.42f, 0.28f};
+    default:
+      return {0.5f, 0.5f, 0.5f};
   }
 }
 
@@ -58,8 +61,8 @@ ArenaModel compile_arena(const Arena& arena) {
   if (arena.perimeter) {
     const Eigen::Vector2d corners[4] = {{0, 0}, {sx, 0}, {sx, sy}, {0, sy}};
     for (int i = 0; i < 4; ++i) {
-      ArenaSolid wall = wall_solid(corners[i], corners[(i + 1) % 4], arena.wall_height_m,
-                                   arena.wall_thickness_m);
+      ArenaSolid wall =
+          wall_solid(corners[i], corners[(i + 1) % 4], arena.wall_height_m, arena.wall_thickness_m);
       wall.instance = next_instance++;
       model.solids.push_back(wall);
     }

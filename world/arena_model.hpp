@@ -28,8 +28,8 @@ struct ArenaSolid {
 
 struct VictimTruth {
   int instance = 0;
-  int victim_index = 0;             // index in Arena::victims
-  Eigen::Vector3d position_m;       // torso centre, world frame
+  int victim_index = 0;        // index in Arena::victims
+  Eigen::Vector3d position_m;  // torso centre, world frame
   VictimFigure figure;
 };
 

@@ -46,22 +46,22 @@ std::vector<FigurePart> unit_parts(VictimPose pose, Color clothing, Color skin, 
     parts.push_back(box(torso_centre, V(0.15, 0.12, 0.075), clothing));
     parts.push_back(sphere(V(0.42, 0, 0.09), 0.085, skin));
     for (double side : {-1.0, 1.0}) {
-      parts.push_back(capsule(V(0.27, side * 0.16, 0.07), V(0.03, side * 0.21, 0.05), 0.04,
-                              clothing));
+      parts.push_back(
+          capsule(V(0.27, side * 0.16, 0.07), V(0.03, side * 0.21, 0.05), 0.04, clothing));
       parts.push_back(sphere(V(0.0, side * 0.22, 0.045), 0.04, skin));
-      parts.push_back(capsule(V(0.0, side * 0.07, 0.065), V(-0.45, side * 0.10, 0.06), 0.06,
-                              trousers));
+      parts.push_back(
+          capsule(V(0.0, side * 0.07, 0.065), V(-0.45, side * 0.10, 0.06), 0.06, trousers));
     }
   } else {  // sitting on the ground, legs stretched towards +x, back upright
     torso_centre = V(-0.05, 0, 0.30);
     parts.push_back(box(torso_centre, V(0.08, 0.12, 0.16), clothing));
     parts.push_back(sphere(V(-0.05, 0, 0.55), 0.085, skin));
     for (double side : {-1.0, 1.0}) {
-      parts.push_back(capsule(V(-0.05, side * 0.16, 0.42), V(0.15, side * 0.18, 0.18), 0.04,
-                              clothing));
+      parts.push_back(
+          capsule(V(-0.05, side * 0.16, 0.42), V(0.15, side * 0.18, 0.18), 0.04, clothing));
       parts.push_back(sphere(V(0.17, side * 0.18, 0.15), 0.04, skin));
-      parts.push_back(capsule(V(-0.02, side * 0.07, 0.06), V(0.42, side * 0.09, 0.06), 0.06,
-                              trousers));
+      parts.push_back(
+          capsule(V(-0.02, side * 0.07, 0.06), V(0.42, side * 0.09, 0.06), 0.06, trousers));
     }
   }
   return parts;
@@ -77,10 +77,9 @@ VictimFigure build_victim_figure(const VictimPlacement& placement, double ground
                  kTrousers[i % kTrousers.size()], torso_local);
   const double scale = placement.height_m;
   VictimFigure figure;
-  figure.T_world_figure =
-      make_transform(Eigen::Vector3d(placement.at_m.x(), placement.at_m.y(),
-                                     placement.z_m.value_or(ground_z_m)),
-                     0, 0, deg_to_rad(placement.heading_deg));
+  figure.T_world_figure = make_transform(
+      Eigen::Vector3d(placement.at_m.x(), placement.at_m.y(), placement.z_m.value_or(ground_z_m)),
+      0, 0, deg_to_rad(placement.heading_deg));
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
   for (FigurePart part : local) {
     part.a_m *= scale;

@@ -12,9 +12,9 @@ namespace rescue {
 
 struct FigurePart {
   enum class Kind { sphere, capsule, box } kind = Kind::sphere;
-  Eigen::Vector3d a_m = Eigen::Vector3d::Zero();  // sphere/box centre, capsule end
-  Eigen::Vector3d b_m = Eigen::Vector3d::Zero();  // capsule other end
-  double radius_m = 0;                            // sphere, capsule
+  Eigen::Vector3d a_m = Eigen::Vector3d::Zero();             // sphere/box centre, capsule end
+  Eigen::Vector3d b_m = Eigen::Vector3d::Zero();             // capsule other end
+  double radius_m = 0;                                       // sphere, capsule
   Eigen::Vector3d half_extents_m = Eigen::Vector3d::Zero();  // box (axis-aligned in the figure)
   Color color;
 };
