@@ -1,5 +1,6 @@
 #include "app/mission.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -7,6 +8,7 @@
 #include <sstream>
 
 #include "engine/atomic_file.hpp"
+#include "perception/instance_boxes.hpp"
 #include "world/arena_file.hpp"
 
 #ifndef RESCUE_SOURCE_ASSETS
@@ -35,6 +37,64 @@ std::string hex(std::uint64_t value) {
   return buffer;
 }
 
+// Which true victims the camera had in view (from the label image, not a detector): a check
+// that the route sees every victim, and the yardstick the victim detector will be scored by.
+class VictimVisibility {
+ public:
+  // Frames are checked every `every`-th frame; a victim counts as seen with >= min_pixels.
+  VictimVisibility(const ArenaModel& model, int every, int min_pixels)
+      : model_(model), every_(every), min_pixels_(min_pixels), seen_(model.victims.size()) {}
+
+  void observe(const CameraFrame& frame) {
+    if (frame.index % every_ != 0 || frame.labels.empty()) return;
+    for (const InstanceBox& box :
+         instance_boxes(frame.labels, SemanticClass::victim, min_pixels_)) {
+      for (size_t i = 0; i < model_.victims.size(); ++i) {
+        if (model_.victims[i].instance != box.instance) continue;
+        Seen& s = seen_[i];
+        if (s.frames == 0) s.first_seen_s = frame.time_s;
+        ++s.frames;
+        s.max_pixels = std::max(s.max_pixels, box.pixels);
+      }
+    }
+  }
+
+  nlohmann::json report() const {
+    nlohmann::json list = nlohmann::json::array();
+    int seen = 0;
+    for (size_t i = 0; i < seen_.size(); ++i) {
+      const VictimTruth& v = model_.victims[i];
+      nlohmann::json entry = {
+          {"index", v.victim_index},
+          {"instance", v.instance},
+          {"position_m", {v.position_m.x(), v.position_m.y(), v.position_m.z()}},
+          {"frames_in_view", seen_[i].frames},
+          {"max_pixels", seen_[i].max_pixels}};
+      if (seen_[i].frames > 0) {
+        entry["first_seen_s"] = seen_[i].first_seen_s;
+        ++seen;
+      }
+      list.push_back(entry);
+    }
+    return {{"total", seen_.size()},
+            {"seen", seen},
+            {"checked_every_n_frames", every_},
+            {"min_pixels", min_pixels_},
+            {"list", list}};
+  }
+
+ private:
+  struct Seen {
+    int frames = 0;
+    int max_pixels = 0;
+    double first_seen_s = 0.0;
+  };
+  const ArenaModel& model_;
+  int every_;
+  int min_pixels_;
+  std::vector<Seen> seen_;
+};
+
 }  // namespace
 
 MissionResult run_mission(const MissionOptions& options) {
@@ -46,6 +106,8 @@ MissionResult run_mission(const MissionOptions& options) {
 
   const auto wall_start = std::chrono::steady_clock::now();
   Simulation sim(arena, robot, sim_options);
+  VictimVisibility visibility(sim.model(), 3, 200);
+  sim.set_frame_callback([&](const CameraFrame& frame) { visibility.observe(frame); });
   const double budget_s =
       options.max_sim_time_s > 0 ? options.max_sim_time_s : sim.route_time_budget_s();
   MissionResult result;
@@ -81,6 +143,7 @@ MissionResult run_mission(const MissionOptions& options) {
   r["rates_hz"] = {{"physics", robot.tick_hz},
                    {"controller", robot.controller.rate_hz},
                    {"camera", robot.camera.rate_hz}};
+  r["victims_in_view"] = visibility.report();
   r["pose_hash"] = hex(sim.pose_hash());
   if (sim.renderer()) r["renderer"] = sim.renderer()->gl_description();
 
@@ -105,6 +168,8 @@ std::string mission_summary(const nlohmann::json& r) {
     << " m, yaw " << p["yaw_deg"].get<double>() << " deg; odometry error "
     << r["odometry"]["position_error_m"].get<double>() << " m, "
     << r["odometry"]["yaw_error_deg"].get<double>() << " deg\n";
+  s << "  victims in view of the camera (ground truth): " << r["victims_in_view"]["seen"].get<int>()
+    << " of " << r["victims_in_view"]["total"].get<size_t>() << "\n";
   s << "  " << r["frames"].get<std::int64_t>() << " camera frames, "
     << r["sim_time_s"].get<double>() << " s simulated in " << r["wall_time_s"].get<double>()
     << " s: " << r["real_time_factor"].get<double>() << "x real time\n";

@@ -98,6 +98,7 @@ void Simulation::capture(std::int64_t) {
 }
 
 void Simulation::physics_tick(std::int64_t) {
+  robot_->step_motors(physics_->dt_s());
   physics_->step();
   odometry_->update(robot_->wheel_rates(), robot_->yaw_rate_radps(), physics_->dt_s());
   const Eigen::Vector3d p = robot_->T_world_body().translation();
@@ -111,13 +112,14 @@ void Simulation::step() {
 
 StopReason Simulation::check_stop() const {
   if (stop_requested_) return StopReason::requested;
-  if (robot_->tipped_over()) return StopReason::tipped_over;
+  // The chassis centre beyond the floor's edge (only possible without perimeter walls) is
+  // leaving the arena, even if it is tipping over the edge as it goes.
   const Eigen::Vector3d p = robot_->T_world_body().translation();
   const Eigen::Vector2d size = model_.arena.size_m;
-  if (p.x() < -0.2 || p.y() < -0.2 || p.x() > size.x() + 0.2 || p.y() > size.y() + 0.2 ||
-      p.z() < -0.5) {
+  if (p.x() < 0 || p.y() < 0 || p.x() > size.x() || p.y() > size.y() || p.z() < -0.5) {
     return StopReason::left_arena;
   }
+  if (robot_->tipped_over()) return StopReason::tipped_over;
   if (!override_ && follower_->done()) return StopReason::route_completed;
   return StopReason::running;
 }

@@ -1,5 +1,6 @@
 #include "robot/p3at.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rescue {
@@ -37,15 +38,24 @@ P3at::P3at(PhysicsWorld& physics, const RobotParams& params, const Pose2& start,
                           Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY());
   }
   command(Twist{});
+  step_motors(0.0);
 }
 
 void P3at::command(const Twist& twist) {
   command_ = twist;
   const WheelParams& w = params_.wheels;
-  const double left = (twist.v_mps - 0.5 * w.track_m * twist.omega_radps) / w.radius_m;
-  const double right = (twist.v_mps + 0.5 * w.track_m * twist.omega_radps) / w.radius_m;
+  target_left_radps_ = (twist.v_mps - 0.5 * w.track_m * twist.omega_radps) / w.radius_m;
+  target_right_radps_ = (twist.v_mps + 0.5 * w.track_m * twist.omega_radps) / w.radius_m;
+}
+
+void P3at::step_motors(double dt_s) {
+  const WheelParams& w = params_.wheels;
+  const double max_change = w.max_acceleration_mps2 / w.radius_m * dt_s;
+  set_left_radps_ += std::clamp(target_left_radps_ - set_left_radps_, -max_change, max_change);
+  set_right_radps_ += std::clamp(target_right_radps_ - set_right_radps_, -max_change, max_change);
   for (int i = 0; i < 4; ++i) {
-    physics_.set_hinge_motor(hinges_[size_t(i)], kLeftSide[i] ? left : right, w.max_torque_nm);
+    physics_.set_hinge_motor(hinges_[size_t(i)], kLeftSide[i] ? set_left_radps_ : set_right_radps_,
+                             w.max_torque_nm);
   }
 }
 

@@ -21,8 +21,12 @@ class P3at {
   // Places the robot with its wheels on the ground at `ground_z_m` below `start`.
   P3at(PhysicsWorld& physics, const RobotParams& params, const Pose2& start, double ground_z_m);
 
-  // Sets the wheel motors for a body velocity (kinematic skid-steer model with the real track).
+  // Sets the wheel speed targets for a body velocity (kinematic skid-steer model with the real
+  // track); the motors approach them at the acceleration limit, one step_motors() at a time.
   void command(const Twist& twist);
+  // Moves the motors' set points towards the targets by at most the acceleration limit over
+  // dt_s; call once per physics step, before it.
+  void step_motors(double dt_s);
   const Twist& last_command() const { return command_; }
 
   Transform T_world_body() const;  // chassis centre; x forwards, y left, z up
@@ -43,6 +47,8 @@ class P3at {
   std::array<BodyId, 4> wheels_{};
   std::array<JointId, 4> hinges_{};
   Twist command_;
+  double target_left_radps_ = 0.0, target_right_radps_ = 0.0;
+  double set_left_radps_ = 0.0, set_right_radps_ = 0.0;
 };
 
 }  // namespace rescue

@@ -41,6 +41,7 @@ RobotParams parse_node(const YAML::Node& root, const std::string& source) {
   p.wheels.wheelbase_m = wheels.positive("wheelbase");
   p.wheels.friction = wheels.positive_or("friction", 1.0);
   p.wheels.max_torque_nm = wheels.positive("max_torque");
+  p.wheels.max_acceleration_mps2 = wheels.positive_or("max_acceleration", 0.5);
   wheels.finish();
   if (p.wheels.track_m - p.wheels.width_m < p.chassis.size_m.y()) {
     top.fail("wheels",

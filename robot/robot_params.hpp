@@ -25,6 +25,9 @@ struct WheelParams {
   double wheelbase_m = 0.27;  // distance between front and rear axles
   double friction = 1.0;
   double max_torque_nm = 10.0;
+  // Limit on the change of each wheel's rim speed (m/s^2), like the P3-AT firmware's
+  // acceleration limit; a step command at full torque would pop a wheelie.
+  double max_acceleration_mps2 = 0.5;
 };
 
 enum class YawSource { gyro, wheels };

@@ -30,6 +30,8 @@ TEST(Mission, SmallArenaCompletesItsRoute) {
   EXPECT_NEAR(r["frames"].get<double>(), 30.0 * r["sim_time_s"].get<double>(), 1.0);
   // Steering by gyro odometry ends near where the odometry thinks it is.
   EXPECT_LT(r["odometry"]["position_error_m"].get<double>(), 0.35);
+  // The route shows the camera every victim (from the label image: what a detector could see).
+  EXPECT_EQ(r["victims_in_view"]["seen"], r["victims_in_view"]["total"]);
   for (const char* key : {"arena", "seed", "sim_time_s", "wall_time_s", "real_time_factor",
                           "frames", "distance_m", "route_completed", "final_pose"}) {
     EXPECT_TRUE(r.contains(key)) << key;
@@ -53,6 +55,24 @@ TEST(Mission, ReportIsWrittenAtomicallyIntoTheArenaFolder) {
   }
   EXPECT_EQ(files, 1u) << "no temporary file may be left behind";
   std::filesystem::remove_all(options.out_dir);
+}
+
+TEST(Mission, ARobotThatLeavesTheArenaStopsAndSaysSo) {
+  SimulationOptions options;
+  options.camera_enabled = false;
+  Simulation sim(test::flat_arena(), test::p3at_params(), options);  // no perimeter walls
+  sim.set_command_override(Twist{0.5, 0.0});
+  // 10 m to the edge at 0.5 m/s: 20 s, then it drives off the floor.
+  EXPECT_EQ(sim.run(60.0), StopReason::left_arena);
+  EXPECT_LT(sim.loop().sim_time_s(), 30.0);
+}
+
+TEST(Mission, AnArenaWithoutARouteStopsAtOnce) {
+  SimulationOptions options;
+  options.camera_enabled = false;
+  Simulation sim(test::flat_arena(), test::p3at_params(), options);
+  EXPECT_EQ(sim.run(10.0), StopReason::no_route);
+  EXPECT_EQ(sim.loop().tick(), 0);
 }
 
 TEST(Determinism, SameArenaAndSeedGiveTheSamePoseHash) {

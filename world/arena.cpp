@@ -19,15 +19,14 @@ std::vector<Eigen::Vector2d> footprint_corners(const Eigen::Vector2d& at_m,
   return {at_m - a - b, at_m + a - b, at_m + a + b, at_m - a + b};
 }
 
-namespace {
-
-// Position of a point in an element's frame: x along the heading, y across, from the centre.
-Eigen::Vector2d local_point(const Eigen::Vector2d& at_m, double heading_deg,
-                            const Eigen::Vector2d& point_m) {
+Eigen::Vector2d to_footprint_frame(const Eigen::Vector2d& at_m, double heading_deg,
+                                   const Eigen::Vector2d& point_m) {
   const double c = std::cos(deg_to_rad(heading_deg)), s = std::sin(deg_to_rad(heading_deg));
   const Eigen::Vector2d d = point_m - at_m;
   return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
 }
+
+namespace {
 
 bool inside(const Eigen::Vector2d& local, const Eigen::Vector2d& size_m) {
   return std::abs(local.x()) <= 0.5 * size_m.x() && std::abs(local.y()) <= 0.5 * size_m.y();
@@ -39,13 +38,13 @@ double surface_height_m(const Arena& arena, const Eigen::Vector2d& point_m) {
   double height = 0.0;
   for (const ArenaElement& element : arena.elements) {
     if (const auto* ramp = std::get_if<InclinedRampElement>(&element)) {
-      const Eigen::Vector2d local = local_point(ramp->at_m, ramp->heading_deg, point_m);
+      const Eigen::Vector2d local = to_footprint_frame(ramp->at_m, ramp->heading_deg, point_m);
       if (inside(local, ramp->size_m)) {
         const double t = local.x() / ramp->size_m.x() + 0.5;  // 0 at the back, 1 at the front
         height = std::max(height, t * ramp->rise_m);
       }
     } else if (const auto* flat = std::get_if<FlatRampElement>(&element)) {
-      if (inside(local_point(flat->at_m, flat->heading_deg, point_m), flat->size_m)) {
+      if (inside(to_footprint_frame(flat->at_m, flat->heading_deg, point_m), flat->size_m)) {
         height = std::max(height, flat->height_m);
       }
     }

@@ -76,6 +76,10 @@ std::string_view victim_pose_name(VictimPose pose);
 std::vector<Eigen::Vector2d> footprint_corners(const Eigen::Vector2d& at_m,
                                                const Eigen::Vector2d& size_m, double heading_deg);
 
+// A floor point in a footprint's frame: x along the heading, y across, from the centre `at`.
+Eigen::Vector2d to_footprint_frame(const Eigen::Vector2d& at_m, double heading_deg,
+                                   const Eigen::Vector2d& point_m);
+
 // Height (m) of the walkable surface (floor or ramp top) at a floor point; walls do not count.
 double surface_height_m(const Arena& arena, const Eigen::Vector2d& point_m);
 

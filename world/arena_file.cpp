@@ -106,9 +106,7 @@ double distance_to_element(const ArenaElement& element, const Eigen::Vector2d& p
     const auto& flat = std::get<FlatRampElement>(element);
     at = flat.at_m, size = flat.size_m, heading_deg = flat.heading_deg;
   }
-  const double c = std::cos(deg_to_rad(heading_deg)), s = std::sin(deg_to_rad(heading_deg));
-  const Eigen::Vector2d d = p - at;
-  const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  const Eigen::Vector2d local = to_footprint_frame(at, heading_deg, p);
   const Eigen::Vector2d outside(std::max(std::abs(local.x()) - 0.5 * size.x(), 0.0),
                                 std::max(std::abs(local.y()) - 0.5 * size.y(), 0.0));
   return outside.norm();

@@ -12,6 +12,7 @@ wheels:
   wheelbase: 0.27    # front-rear axle distance
   friction: 1.0
   max_torque: 10.0   # per wheel, N m
+  max_acceleration: 0.5   # m/s^2 at the rim (the firmware's ramp; ARIA's default is 0.3)
 odometry:
   yaw_source: gyro        # gyro-corrected odometry; 'wheels' uses effective_track instead
   effective_track: 0.60   # in-place turns give ~0.66 of the kinematic yaw rate (skid)
