@@ -7,7 +7,7 @@ ifeq ($(CI),true)
   CMAKE_FLAGS += -DRESCUE_WERROR=ON
 endif
 
-.PHONY: deps build mission test bench clean
+.PHONY: deps build mission test bench sanitize clean
 
 deps:
 	./scripts/install-deps
@@ -25,5 +25,11 @@ test: build
 bench: build
 	$(BUILD_DIR)/app/rescue bench
 
+# The test suite under address + undefined-behaviour sanitizers (LeakSanitizer included).
+sanitize: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRESCUE_SANITIZE=ON $(CMAKE_FLAGS)
+	cmake --build build-asan -j $(JOBS)
+	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j $(JOBS)
+
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) build-asan

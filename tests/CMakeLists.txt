@@ -13,15 +13,20 @@ set(RESCUE_TESTS
   robot_physics_test
   route_follower_test
 )
+set(RESCUE_TEST_ENV "")
+if(RESCUE_SANITIZE)
+  set(RESCUE_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endif()
 foreach(name ${RESCUE_TESTS})
   add_executable(${name} ${name}.cpp test_scenes.cpp)
   target_link_libraries(${name} PRIVATE rescue_app GTest::gtest_main rescue_warnings)
   target_compile_definitions(${name} PRIVATE RESCUE_TEST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT "${RESCUE_TEST_ENV}")
 endforeach()
 
 # The command line: exit codes and messages for bad input, and that nothing is written.
 add_test(NAME cli_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rescue>
                  ${PROJECT_SOURCE_DIR}/assets)
-set_tests_properties(cli_test PROPERTIES TIMEOUT 300)
+set_tests_properties(cli_test PROPERTIES TIMEOUT 300 ENVIRONMENT "${RESCUE_TEST_ENV}")

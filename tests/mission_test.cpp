@@ -67,6 +67,22 @@ TEST(Mission, ARobotThatLeavesTheArenaStopsAndSaysSo) {
   EXPECT_LT(sim.loop().sim_time_s(), 30.0);
 }
 
+TEST(Mission, ARobotThatTipsOverStopsAndSaysSo) {
+  // A 40 deg ramp (1.0 m over 1.2 m): well past the P3-AT's ~19 deg climb limit.
+  const Arena steep = parse_arena(
+      "format: rescue-arena/1\nname: steep\nsize: [8, 4]\nperimeter: false\nelements:\n"
+      "  - inclined_ramp: {at: [3.0, 2.0], size: [1.2, 2.4], rise: 1.0, heading: 0}\n"
+      "  - flat_ramp: {at: [4.2, 2.0], size: [1.2, 2.4], height: 1.0}\n"
+      "robot: {at: [1.0, 2.0], heading: 0}\ngoal: [7, 2]\n",
+      "steep");
+  SimulationOptions options;
+  options.camera_enabled = false;
+  Simulation sim(steep, test::p3at_params(), options);
+  sim.set_command_override(Twist{0.3, 0.0});
+  EXPECT_EQ(sim.run(60.0), StopReason::tipped_over);
+  EXPECT_TRUE(sim.robot().tipped_over());
+}
+
 TEST(Mission, AnArenaWithoutARouteStopsAtOnce) {
   SimulationOptions options;
   options.camera_enabled = false;
