@@ -1,6 +1,5 @@
 // The `rescue` program: headless missions, frame dumps, benchmarks and arena checks.
 
-#include <cstdio>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -113,10 +112,10 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const ConfigError& e) {
-    std::cerr << "rescue: " << e.what() << "\n";
+    log_error(e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "rescue: error: " << e.what() << "\n";
+    log_error(e.what());
     return kExitFailed;
   }
   return 0;

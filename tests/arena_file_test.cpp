@@ -27,14 +27,6 @@ const std::string kValid =
     "route: [[0.6, 0.6], [1.2, 1.2]]\n"                                     // 10
     "goal: [5.4, 3.4]\n";                                                   // 11
 
-std::string replaced(const std::string& text, const std::string& from, const std::string& to) {
-  std::string result = text;
-  const size_t at = result.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) result.replace(at, from.size(), to);
-  return result;
-}
-
 std::string error_of(const std::string& text) {
   try {
     parse_arena(text, "bad.yaml");
@@ -99,7 +91,7 @@ TEST(ArenaFile, CompiledArenaCarriesGroundTruth) {
   EXPECT_NEAR(model.victims[0].position_m.x(), 5.3 + 0.8 * 0.16 * std::cos(deg_to_rad(30)), 1e-9);
   // A victim on a ramp or platform stands on its surface.
   const Arena raised =
-      parse_arena(replaced(kValid, "[5.3, 3.4], heading: 30", "[2.1, 3.0]"), "t.yaml");
+      parse_arena(test::replaced(kValid, "[5.3, 3.4], heading: 30", "[2.1, 3.0]"), "t.yaml");
   EXPECT_NEAR(compile_arena(raised).victims[0].figure.T_world_figure.translation().z(),
               0.339 * (0.3 / 1.2 + 0.5), 1e-9);
 }
@@ -112,45 +104,48 @@ struct BadCase {
 
 TEST(ArenaFile, MalformedFilesGiveOneClearMessage) {
   const std::vector<BadCase> cases = {
-      {"missing key", replaced(kValid, "goal: [5.4, 3.4]\n", ""),
+      {"missing key", test::replaced(kValid, "goal: [5.4, 3.4]\n", ""),
        "bad.yaml:1: missing required field 'goal'"},
       {"unknown key", kValid + "colour: red\n", "bad.yaml:12: colour: unknown field"},
-      {"unknown element key", replaced(kValid, "to: [2.4, 2.4]}", "to: [2.4, 2.4], hight: 2}"),
+      {"unknown element key",
+       test::replaced(kValid, "to: [2.4, 2.4]}", "to: [2.4, 2.4], hight: 2}"),
        "bad.yaml:5: elements[0].wall.hight: unknown field"},
-      {"unknown element", replaced(kValid, "- wall:", "- door:"),
+      {"unknown element", test::replaced(kValid, "- wall:", "- door:"),
        "bad.yaml:5: elements[0]: unknown element 'door'"},
-      {"wrong type", replaced(kValid, "size: [6.0, 4.0]", "size: big"),
+      {"wrong type", test::replaced(kValid, "size: [6.0, 4.0]", "size: big"),
        "bad.yaml:3: size: expected a list of 2 numbers, got 'big'"},
-      {"wrong type in list", replaced(kValid, "size: [6.0, 4.0]", "size: [6.0, four]"),
+      {"wrong type in list", test::replaced(kValid, "size: [6.0, 4.0]", "size: [6.0, four]"),
        "bad.yaml:3: size[1]: expected a finite number, got 'four'"},
-      {"non-finite", replaced(kValid, "rise: 0.339", "rise: .nan"),
+      {"non-finite", test::replaced(kValid, "rise: 0.339", "rise: .nan"),
        "bad.yaml:6: elements[1].inclined_ramp.rise: expected a finite number"},
-      {"negative size", replaced(kValid, "size: [1.2, 1.2]", "size: [-1.2, 1.2]"),
+      {"negative size", test::replaced(kValid, "size: [1.2, 1.2]", "size: [-1.2, 1.2]"),
        "bad.yaml:6: elements[1].inclined_ramp.size: expected two positive lengths"},
-      {"zero arena", replaced(kValid, "size: [6.0, 4.0]", "size: [0, 4.0]"),
+      {"zero arena", test::replaced(kValid, "size: [6.0, 4.0]", "size: [0, 4.0]"),
        "bad.yaml:3: size: expected two positive lengths"},
-      {"element outside", replaced(kValid, "to: [2.4, 2.4]", "to: [2.4, 7.0]"),
+      {"element outside", test::replaced(kValid, "to: [2.4, 2.4]", "to: [2.4, 7.0]"),
        "bad.yaml:5: elements[0].wall.to: point [2.4, 7] lies outside the arena"},
-      {"ramp outside", replaced(kValid, "at: [1.8, 3.0]", "at: [1.8, 3.6]"),
+      {"ramp outside", test::replaced(kValid, "at: [1.8, 3.0]", "at: [1.8, 3.6]"),
        "bad.yaml:6: elements[1].inclined_ramp: the footprint reaches"},
-      {"robot on a wall", replaced(kValid, "robot: {at: [0.6, 0.6]", "robot: {at: [2.2, 0.6]"),
+      {"robot on a wall",
+       test::replaced(kValid, "robot: {at: [0.6, 0.6]", "robot: {at: [2.2, 0.6]"),
        "bad.yaml:9: robot.at: the robot start [2.2, 0.6] overlaps elements[0] (wall, line 5)"},
-      {"robot at the edge", replaced(kValid, "robot: {at: [0.6, 0.6]", "robot: {at: [0.2, 0.6]"),
+      {"robot at the edge",
+       test::replaced(kValid, "robot: {at: [0.6, 0.6]", "robot: {at: [0.2, 0.6]"),
        "overlaps the perimeter wall"},
-      {"robot on a victim", replaced(kValid, "[5.3, 3.4], heading: 30", "[0.9, 0.6]"),
+      {"robot on a victim", test::replaced(kValid, "[5.3, 3.4], heading: 30", "[0.9, 0.6]"),
        "bad.yaml:9: robot.at: the robot start [0.6, 0.6] overlaps victims[0]"},
-      {"victim in a wall", replaced(kValid, "[5.3, 3.4], heading: 30", "[2.4, 1.0]"),
+      {"victim in a wall", test::replaced(kValid, "[5.3, 3.4], heading: 30", "[2.4, 1.0]"),
        "bad.yaml:8: victims[0].at: the victim stands inside elements[0] (wall)"},
-      {"bad pose", replaced(kValid, "pose: lying", "pose: dancing"),
+      {"bad pose", test::replaced(kValid, "pose: lying", "pose: dancing"),
        "bad.yaml:8: victims[0].pose: expected lying or sitting, got 'dancing'"},
-      {"wrong format", replaced(kValid, "rescue-arena/1", "rescue-arena/9"),
+      {"wrong format", test::replaced(kValid, "rescue-arena/1", "rescue-arena/9"),
        "bad.yaml:1: format: expected 'rescue-arena/1'"},
-      {"route outside", replaced(kValid, "[1.2, 1.2]]", "[1.2, 9.2]]"),
+      {"route outside", test::replaced(kValid, "[1.2, 1.2]]", "[1.2, 9.2]]"),
        "bad.yaml:10: route[1]: point [1.2, 9.2] lies outside the arena"},
-      {"bad yaml", replaced(kValid, "name: t\n", "name: [t\n"), "bad.yaml:3: not valid YAML"},
+      {"bad yaml", test::replaced(kValid, "name: t\n", "name: [t\n"), "bad.yaml:3: not valid YAML"},
       {"not a map", "- 1\n- 2\n", "bad.yaml:1: expected a map of fields, got a list"},
       {"empty file", "", "bad.yaml: expected a map of fields, got nothing"},
-      {"bad name", replaced(kValid, "name: t", "name: ../etc"),
+      {"bad name", test::replaced(kValid, "name: t", "name: ../etc"),
        "bad.yaml:2: name: expected letters, digits"},
   };
   for (const BadCase& c : cases) {

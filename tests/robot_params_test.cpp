@@ -25,13 +25,6 @@ std::string error_of(const std::string& text) {
   return "(no error)";
 }
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
-
 TEST(RobotParams, ShippedP3atMatchesTheFieldNotes) {
   const RobotParams p = test::p3at_params();
   EXPECT_EQ(p.tick_hz, 240);
@@ -50,21 +43,21 @@ TEST(RobotParams, ShippedP3atMatchesTheFieldNotes) {
 
 TEST(RobotParams, BadValuesNameTheLineAndField) {
   const std::string text = shipped_text();
-  EXPECT_NE(error_of(replaced(text, "rate_hz: 30\n  width", "rate_hz: 25\n  width"))
+  EXPECT_NE(error_of(test::replaced(text, "rate_hz: 30\n  width", "rate_hz: 25\n  width"))
                 .find("camera.rate_hz: expected a rate that divides the physics tick rate of 240"),
             std::string::npos);
-  EXPECT_NE(error_of(replaced(text, "radius: 0.11", "radius: -0.11"))
+  EXPECT_NE(error_of(test::replaced(text, "radius: 0.11", "radius: -0.11"))
                 .find("wheels.radius: expected a positive number"),
             std::string::npos);
-  EXPECT_NE(error_of(replaced(text, "max_range: 3.5", "max_range: 0.5"))
+  EXPECT_NE(error_of(test::replaced(text, "max_range: 3.5", "max_range: 0.5"))
                 .find("camera.max_range: expected max_range above min_range"),
             std::string::npos);
-  EXPECT_NE(error_of(replaced(text, "yaw_source: gyro", "yaw_source: compass"))
+  EXPECT_NE(error_of(test::replaced(text, "yaw_source: gyro", "yaw_source: compass"))
                 .find("odometry.yaw_source: expected gyro or wheels"),
             std::string::npos);
   EXPECT_NE(error_of(text + "extra: 1\n").find("extra: unknown field"), std::string::npos);
   // The line of the offending field is named.
-  const std::string error = error_of(replaced(text, "mass: 12.0", "mass: heavy"));
+  const std::string error = error_of(test::replaced(text, "mass: 12.0", "mass: heavy"));
   const size_t line =
       std::count(text.begin(), text.begin() + long(text.find("mass: 12.0")), '\n') + 1;
   EXPECT_NE(error.find("robot.yaml:" + std::to_string(line) + ": chassis.mass"), std::string::npos)

@@ -1,11 +1,21 @@
 #include "test_scenes.hpp"
 
+#include <gtest/gtest.h>
+
 #include "world/arena_file.hpp"
 
 namespace rescue::test {
 
 std::filesystem::path asset(const std::string& relative) {
   return std::filesystem::path(RESCUE_TEST_ASSETS) / relative;
+}
+
+std::string replaced(const std::string& text, const std::string& from, const std::string& to) {
+  std::string result = text;
+  const size_t at = result.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' is not in the text";
+  if (at != std::string::npos) result.replace(at, from.size(), to);
+  return result;
 }
 
 RobotParams p3at_params() {

@@ -10,6 +10,8 @@
 namespace rescue::test {
 
 std::filesystem::path asset(const std::string& relative);
+// `text` with the first `from` replaced by `to`; a test failure if `from` is not in it.
+std::string replaced(const std::string& text, const std::string& from, const std::string& to);
 RobotParams p3at_params();
 // A 20 x 20 m empty floor without perimeter walls, robot at (10, 10) facing +x.
 Arena flat_arena();
