@@ -35,6 +35,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# OctoMap: the peer the metric map is benchmarked against, and the .bt export.
+find_package(octomap REQUIRED)
 
 # Debian's OpenCV CMake config comes only with the full libopencv-dev; the project needs just
 # core, imgproc and imgcodecs, so they are found directly.

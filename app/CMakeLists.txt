@@ -4,14 +4,19 @@ add_library(rescue_app
   bench.cpp
   frame_dump.cpp
   image_files.cpp
+  metric_mapper.cpp
   mission.cpp
+  octomap_export.cpp
   simulation.cpp
 )
 target_compile_definitions(rescue_app PRIVATE
   RESCUE_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(rescue_app
   PUBLIC rescue_world rescue_robot rescue_mapping rescue_perception nlohmann_json::nlohmann_json
-  PRIVATE rescue_warnings rescue_opencv)
+  PRIVATE rescue_warnings rescue_opencv ${OCTOMAP_LIBRARIES})
+target_include_directories(rescue_app SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+# OctoMap prints debug lines from its headers unless NDEBUG (asserts stay on here) or this.
+target_compile_definitions(rescue_app PRIVATE OCTOMAP_NODEBUGOUT)
 
 add_executable(rescue main.cpp)
 target_link_libraries(rescue PRIVATE rescue_app CLI11::CLI11 rescue_warnings)

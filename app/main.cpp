@@ -48,6 +48,29 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   mission_cmd->add_flag("--steer-by-truth", mission.steer_by_ground_truth,
                         "Steer by the true pose instead of wheel odometry");
+  bool no_depth_noise = false;
+  mission_cmd->add_flag("--no-depth-noise", no_depth_noise, "Exact depth (no sensor noise)");
+  mission_cmd->add_flag("--map-by-truth", mission.map_by_ground_truth,
+                        "Build the metric map from the true camera pose instead of odometry");
+  mission_cmd->add_option("--resolution", mission.map.resolution_m, "Metric map voxel size (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  mission_cmd
+      ->add_option("--free-range", mission.map.insert.free_range_m,
+                   "Rays clear free space up to this range (m; 0: to the endpoint)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  mission_cmd
+      ->add_option("--surface-margin", mission.map.insert.surface_margin_m,
+                   "Rays stop clearing this far short of their endpoint (m)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+
+  mission_cmd
+      ->add_option("--clear-radius", mission.map.insert.clear_radius_voxels,
+                   "Rays clear voxels whose centre is within this many voxels of them")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
 
   FrameDumpOptions frames;
   frames.arena_path = default_arena;
@@ -87,6 +110,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*mission_cmd) {
+      mission.depth_noise = !no_depth_noise;
       const MissionResult result = run_mission(mission);
       std::cout << mission_summary(result.report);
       if (!result.report_path.empty())

@@ -99,7 +99,8 @@ class VictimVisibility {
 
 MissionResult run_mission(const MissionOptions& options) {
   const Arena arena = load_arena_file(options.arena_path);
-  const RobotParams robot = load_robot_params(options.robot_path);
+  RobotParams robot = load_robot_params(options.robot_path);
+  if (!options.depth_noise) robot.camera.noise.enabled = false;
   SimulationOptions sim_options;
   sim_options.seed = options.seed;
   sim_options.steer_by_ground_truth = options.steer_by_ground_truth;
@@ -107,7 +108,21 @@ MissionResult run_mission(const MissionOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   Simulation sim(arena, robot, sim_options);
   VictimVisibility visibility(sim.model(), 3, 200);
-  sim.set_frame_callback([&](const CameraFrame& frame) { visibility.observe(frame); });
+  std::unique_ptr<MetricMapper> mapper;
+  if (options.metric_map) {
+    mapper = std::make_unique<MetricMapper>(sim.model(), robot.camera, options.map);
+  }
+  sim.set_frame_callback([&](const CameraFrame& frame) {
+    visibility.observe(frame);
+    if (mapper) {
+      // The camera pose the robot believes: odometry (with IMU attitude) and the mount.
+      const Transform T_world_camera =
+          options.map_by_ground_truth
+              ? frame.T_world_camera
+              : sim.odometry().T_world_body() * sim.camera().T_body_camera();
+      mapper->insert(frame, sim.camera().intrinsics(), T_world_camera);
+    }
+  });
   const double budget_s =
       options.max_sim_time_s > 0 ? options.max_sim_time_s : sim.route_time_budget_s();
   MissionResult result;
@@ -135,6 +150,8 @@ MissionResult run_mission(const MissionOptions& options) {
   r["waypoints"] = sim.follower().waypoint_count();
   r["final_pose"] = pose_json(T_true);
   r["steered_by"] = options.steer_by_ground_truth ? "ground_truth" : "odometry";
+  r["depth_noise"] = robot.camera.noise.enabled;
+  r["mapped_by"] = options.map_by_ground_truth ? "ground_truth" : "odometry";
   r["odometry"] = {
       {"final_pose", {{"x_m", odom.x_m}, {"y_m", odom.y_m}, {"yaw_deg", rad_to_deg(odom.yaw_rad)}}},
       {"position_error_m", std::hypot(odom.x_m - truth.x_m, odom.y_m - truth.y_m)},
@@ -144,11 +161,13 @@ MissionResult run_mission(const MissionOptions& options) {
                    {"controller", robot.controller.rate_hz},
                    {"camera", robot.camera.rate_hz}};
   r["victims_in_view"] = visibility.report();
+  if (mapper) r["metric_map"] = mapper->report();
   r["pose_hash"] = hex(sim.pose_hash());
   if (sim.renderer()) r["renderer"] = sim.renderer()->gl_description();
 
   if (options.write_files) {
     result.report_path = options.out_dir / arena.name / "report.json";
+    if (mapper) mapper->write_exports(result.report_path.parent_path());
     write_file_atomic(result.report_path, r.dump(2) + "\n");
   }
   return result;
@@ -168,6 +187,16 @@ std::string mission_summary(const nlohmann::json& r) {
     << " m, yaw " << p["yaw_deg"].get<double>() << " deg; odometry error "
     << r["odometry"]["position_error_m"].get<double>() << " m, "
     << r["odometry"]["yaw_error_deg"].get<double>() << " deg\n";
+  if (r.contains("metric_map")) {
+    const auto& m = r["metric_map"];
+    s << "  metric map " << m["resolution_m"].get<double>()
+      << " m: " << m["voxels"]["occupied"].get<size_t>() << " occupied, "
+      << m["voxels"]["free"].get<size_t>() << " free; precision "
+      << m["occupied_precision"].get<double>() << ", recall " << m["occupied_recall"].get<double>()
+      << ", " << m["occupied_called_free"].get<size_t>()
+      << " true voxels called free, surface coverage " << m["surface_coverage"].get<double>()
+      << ", " << m["ms_per_frame"].get<double>() << " ms/frame\n";
+  }
   s << "  victims in view of the camera (ground truth): " << r["victims_in_view"]["seen"].get<int>()
     << " of " << r["victims_in_view"]["total"].get<size_t>() << "\n";
   s << "  " << r["frames"].get<std::int64_t>() << " camera frames, "

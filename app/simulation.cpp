@@ -50,6 +50,7 @@ Simulation::Simulation(const Arena& arena, const RobotParams& robot,
   robot_ =
       std::make_unique<P3at>(*physics_, robot, start, surface_height_m(arena, arena.robot.at_m));
   odometry_ = std::make_unique<WheelOdometry>(robot.wheels, robot.odometry, robot_->pose2(),
+                                              robot_->T_world_body().translation().z(),
                                               Rng(derive_seed(options.seed, "odometry")));
   camera_ = std::make_unique<RgbdCamera>(robot.camera, Rng(derive_seed(options.seed, "camera")));
   follower_ = std::make_unique<RouteFollower>(robot.controller, arena.route_m);
@@ -100,7 +101,8 @@ void Simulation::capture(std::int64_t) {
 void Simulation::physics_tick(std::int64_t) {
   robot_->step_motors(physics_->dt_s());
   physics_->step();
-  odometry_->update(robot_->wheel_rates(), robot_->yaw_rate_radps(), physics_->dt_s());
+  odometry_->update(robot_->wheel_rates(), robot_->yaw_rate_radps(), robot_->pitch_rad(),
+                    robot_->roll_rad(), physics_->dt_s());
   const Eigen::Vector3d p = robot_->T_world_body().translation();
   distance_m_ += (p - last_position_m_).norm();
   last_position_m_ = p;

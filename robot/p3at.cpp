@@ -85,6 +85,15 @@ double P3at::yaw_rate_radps() const {
   return physics_.body_angular_velocity_radps(chassis_).dot(T_world_body().linear().col(2));
 }
 
+double P3at::pitch_rad() const {
+  return std::asin(std::clamp(-T_world_body().linear()(2, 0), -1.0, 1.0));
+}
+
+double P3at::roll_rad() const {
+  const Eigen::Matrix3d R = T_world_body().linear();
+  return std::atan2(R(2, 1), R(2, 2));
+}
+
 bool P3at::tipped_over() const {
   return T_world_body().linear().col(2).z() < std::cos(deg_to_rad(60.0));
 }

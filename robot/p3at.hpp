@@ -35,6 +35,10 @@ class P3at {
   WheelRates wheel_rates() const;
   // Yaw rate of the chassis about its own up axis (rad/s): what a yaw gyro on it measures.
   double yaw_rate_radps() const;
+  // Chassis attitude (rad) as an IMU reports it: pitch about y (positive nose down), roll
+  // about x, in the yaw-pitch-roll convention of make_transform.
+  double pitch_rad() const;
+  double roll_rad() const;
   // True when the chassis' up axis is more than 60 deg from vertical.
   bool tipped_over() const;
   const RobotParams& params() const { return params_; }

@@ -11,20 +11,29 @@ namespace rescue {
 
 class WheelOdometry {
  public:
+  // `start_z_m`: the chassis centre's height at the start.
   WheelOdometry(const WheelParams& wheels, const OdometryParams& params, const Pose2& start,
-                Rng rng);
+                double start_z_m, Rng rng);
 
   // Integrates wheel rates and the true yaw rate of the chassis (rad/s; the gyro reads it with
-  // its noise and bias) held for dt_s seconds (midpoint rule).
-  void update(const WheelRates& rates, double true_yaw_rate_radps, double dt_s);
+  // its noise and bias) held for dt_s seconds (midpoint rule). `pitch_rad` and `roll_rad` are
+  // the chassis attitude an IMU reports (exact here): on a slope the wheel distance is split
+  // into its horizontal and vertical parts, so the odometry also tracks height.
+  void update(const WheelRates& rates, double true_yaw_rate_radps, double pitch_rad,
+              double roll_rad, double dt_s);
 
   const Pose2& pose() const { return pose_; }
+  double z_m() const { return z_m_; }
+  // The odometry's 3D chassis pose: its x, y, yaw and height with the IMU's roll and pitch.
+  Transform T_world_body() const;
   double distance_m() const { return distance_m_; }
 
  private:
   WheelParams wheels_;
   OdometryParams params_;
   Pose2 pose_;
+  double z_m_ = 0.0;
+  double pitch_rad_ = 0.0, roll_rad_ = 0.0;
   double distance_m_ = 0.0;
   Rng rng_;
 };

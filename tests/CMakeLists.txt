@@ -7,6 +7,8 @@ set(RESCUE_TESTS
   fixed_rate_loop_test
   instance_boxes_test
   mission_test
+  metric_mapper_test
+  occupancy_grid_test
   point_cloud_test
   rgbd_camera_test
   robot_params_test

@@ -1,5 +1,7 @@
 // Scenario tests: the real mission code through the real loop on the shipped small arena.
 
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "app/mission.hpp"
@@ -48,12 +50,13 @@ TEST(Mission, ReportIsWrittenAtomicallyIntoTheArenaFolder) {
   EXPECT_EQ(result.stop_reason, StopReason::timed_out);
   EXPECT_EQ(result.report_path, options.out_dir / "small_6x4" / "report.json");
   ASSERT_TRUE(std::filesystem::exists(result.report_path));
-  size_t files = 0;
+  std::set<std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(options.out_dir / "small_6x4")) {
-    (void)entry;
-    ++files;
+    files.insert(entry.path().filename().string());
   }
-  EXPECT_EQ(files, 1u) << "no temporary file may be left behind";
+  // The report and the metric map's exports; no temporary file may be left behind.
+  EXPECT_EQ(files, (std::set<std::string>{"report.json", "metric_map.grid", "metric_map.bt",
+                                          "metric_map_occupied.ply", "metric_map_top.png"}));
   std::filesystem::remove_all(options.out_dir);
 }
 

@@ -120,6 +120,23 @@ Mesh build_arena_mesh(const ArenaModel& model) {
   return mesh;
 }
 
+bool solid_contains(const ArenaSolid& solid, const Eigen::Vector3d& point_m) {
+  if (solid.shape == ArenaSolid::Shape::box) {
+    const Eigen::Vector3d local = solid.T_world_box.inverse() * point_m;
+    return (local.cwiseAbs().array() <= solid.half_extents_m.array()).all();
+  }
+  // Wedge: inside the footprint and below the sloped top. Corners: back-right, front-right,
+  // front-left, back-left (footprint_corners' order).
+  const Eigen::Vector2d p(point_m.x(), point_m.y());
+  const Eigen::Vector2d back = solid.bottom_m[0].head<2>(), front = solid.bottom_m[1].head<2>();
+  const Eigen::Vector2d left = solid.bottom_m[3].head<2>();
+  const Eigen::Vector2d along = front - back, across = left - back;
+  const double s = (p - back).dot(along) / along.squaredNorm();
+  const double t = (p - back).dot(across) / across.squaredNorm();
+  if (s < 0 || s > 1 || t < 0 || t > 1 || point_m.z() < 0) return false;
+  return point_m.z() <= s * solid.top_m[1].z();
+}
+
 void add_arena_bodies(const ArenaModel& model, PhysicsWorld& physics, const Material& ground) {
   for (const ArenaSolid& solid : model.solids) {
     if (solid.shape == ArenaSolid::Shape::box) {

@@ -46,6 +46,9 @@ ArenaModel compile_arena(const Arena& arena);
 // One mesh with every solid and victim, each vertex labelled pack_label(class, instance).
 Mesh build_arena_mesh(const ArenaModel& model);
 
+// True when a point (world frame, m) lies inside the solid (boundary included).
+bool solid_contains(const ArenaSolid& solid, const Eigen::Vector3d& point_m);
+
 // Adds every solid and victim as a static body.
 void add_arena_bodies(const ArenaModel& model, PhysicsWorld& physics, const Material& ground);
 

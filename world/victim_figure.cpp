@@ -107,6 +107,29 @@ VictimFigure build_victim_figure(const VictimPlacement& placement, double ground
   return figure;
 }
 
+bool figure_contains(const VictimFigure& figure, const Eigen::Vector3d& point_m) {
+  for (const FigurePart& part : figure.parts) {
+    switch (part.kind) {
+      case FigurePart::Kind::sphere:
+        if ((point_m - part.a_m).norm() <= part.radius_m) return true;
+        break;
+      case FigurePart::Kind::capsule: {
+        const Eigen::Vector3d d = part.b_m - part.a_m;
+        const double t = std::clamp((point_m - part.a_m).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        if ((point_m - (part.a_m + t * d)).norm() <= part.radius_m) return true;
+        break;
+      }
+      case FigurePart::Kind::box: {
+        const Eigen::Vector3d local =
+            figure.T_world_figure.linear().transpose() * (point_m - part.a_m);
+        if ((local.cwiseAbs().array() <= part.half_extents_m.array()).all()) return true;
+        break;
+      }
+    }
+  }
+  return false;
+}
+
 void add_figure_mesh(Mesh& mesh, const VictimFigure& figure, std::int32_t label) {
   for (const FigurePart& part : figure.parts) {
     switch (part.kind) {

@@ -1,0 +1,343 @@
+#include "mapping/occupancy_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "engine/atomic_file.hpp"
+
+namespace rescue {
+
+namespace {
+
+float logodds(double p) {
+  return float(std::log(p / (1.0 - p)));
+}
+
+constexpr char kMagic[12] = {'R', 'E', 'S', 'C', 'U', 'E', 'G', 'R', 'I', 'D', '1', '\n'};
+constexpr size_t kBytesPerVoxel = sizeof(float) + sizeof(std::uint32_t);
+
+std::string megabytes(size_t bytes) {
+  std::ostringstream s;
+  s.precision(1);
+  s << std::fixed << double(bytes) / (1024.0 * 1024.0) << " MB";
+  return s.str();
+}
+
+std::uint64_t fnv1a(const void* data, size_t size) {
+  std::uint64_t h = 0xCBF29CE484222325ull;
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < size; ++i) h = (h ^ bytes[i]) * 0x100000001B3ull;
+  return h;
+}
+
+}  // namespace
+
+InsertStats& InsertStats::operator+=(const InsertStats& o) {
+  points += o.points;
+  skipped_invalid += o.skipped_invalid;
+  skipped_beyond_range += o.skipped_beyond_range;
+  skipped_outside_grid += o.skipped_outside_grid;
+  endpoint_voxels += o.endpoint_voxels;
+  free_voxels += o.free_voxels;
+  return *this;
+}
+
+OccupancyGrid::OccupancyGrid(const GridSpec& spec, const OccupancyParams& params,
+                             size_t memory_budget_bytes)
+    : spec_(spec), params_(params) {
+  if (!(spec.resolution_m > 0) || !std::isfinite(spec.resolution_m) ||
+      !(spec.dims.array() > 0).all() || !spec.origin_m.allFinite()) {
+    throw GridError("occupancy grid: expected a positive resolution and positive dimensions");
+  }
+  const double voxels = double(spec.dims.x()) * spec.dims.y() * spec.dims.z();
+  const double bytes = voxels * kBytesPerVoxel;
+  if (bytes > double(memory_budget_bytes)) {
+    std::ostringstream s;
+    s << "occupancy grid: " << spec.dims.x() << " x " << spec.dims.y() << " x " << spec.dims.z()
+      << " voxels at " << spec.resolution_m << " m need "
+      << megabytes(size_t(std::min(bytes, 1e18))) << ", over the memory budget of "
+      << megabytes(memory_budget_bytes) << " (coarser resolution or a larger budget)";
+    throw GridError(s.str());
+  }
+  hit_lo_ = logodds(params.hit);
+  miss_lo_ = logodds(params.miss);
+  min_lo_ = logodds(params.clamp_min);
+  max_lo_ = logodds(params.clamp_max);
+  threshold_lo_ = logodds(params.threshold);
+  log_odds_.assign(spec.voxel_count(), std::numeric_limits<float>::quiet_NaN());
+  stamps_.assign(spec.voxel_count(), 0);
+}
+
+GridSpec OccupancyGrid::spec_for_box(const Eigen::Vector3d& min_m, const Eigen::Vector3d& max_m,
+                                     double resolution_m, double margin_m) {
+  GridSpec spec;
+  spec.resolution_m = resolution_m;
+  const Eigen::Vector3d lo = min_m.array() - margin_m;
+  // x, y boundaries at multiples of the resolution; z boundaries half a voxel off, so that
+  // the floor plane z = 0 lies in the middle of a voxel layer.
+  spec.origin_m.x() = std::floor(lo.x() / resolution_m) * resolution_m;
+  spec.origin_m.y() = std::floor(lo.y() / resolution_m) * resolution_m;
+  spec.origin_m.z() = (std::floor(lo.z() / resolution_m + 0.5) - 0.5) * resolution_m;
+  const Eigen::Vector3d extent = (max_m.array() + margin_m) - spec.origin_m.array();
+  for (int a = 0; a < 3; ++a) spec.dims[a] = std::max(1, int(std::ceil(extent[a] / resolution_m)));
+  return spec;
+}
+
+Eigen::Vector3i OccupancyGrid::key_of(const Eigen::Vector3d& point_m) const {
+  const Eigen::Vector3d v = (point_m - spec_.origin_m) / spec_.resolution_m;
+  return {int(std::floor(v.x())), int(std::floor(v.y())), int(std::floor(v.z()))};
+}
+
+Eigen::Vector3d OccupancyGrid::centre_of(const Eigen::Vector3i& key) const {
+  return spec_.origin_m + spec_.resolution_m * (key.cast<double>().array() + 0.5).matrix();
+}
+
+VoxelState OccupancyGrid::state(size_t index) const {
+  const float lo = log_odds_[index];
+  if (std::isnan(lo)) return VoxelState::unknown;
+  return lo >= threshold_lo_ ? VoxelState::occupied : VoxelState::free;
+}
+
+VoxelCounts OccupancyGrid::counts() const {
+  VoxelCounts c;
+  for (size_t i = 0; i < log_odds_.size(); ++i) {
+    switch (state(i)) {
+      case VoxelState::occupied:
+        ++c.occupied;
+        break;
+      case VoxelState::free:
+        ++c.free;
+        break;
+      case VoxelState::unknown:
+        ++c.unknown;
+        break;
+    }
+  }
+  return c;
+}
+
+void OccupancyGrid::begin_frame() {
+  frame_stamp_ += 2;
+  endpoints_.clear();
+  endpoint_keys_.clear();
+  free_.clear();
+}
+
+bool OccupancyGrid::mark_endpoint(size_t index) {
+  if (stamps_[index] == frame_stamp_ + 1) return false;
+  stamps_[index] = frame_stamp_ + 1;
+  endpoints_.push_back(std::uint32_t(index));
+  return true;
+}
+
+void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vector3i& target,
+                               double free_range_m, double margin_m, double clear_radius_voxels) {
+  const double res = spec_.resolution_m;
+  const Eigen::Vector3d from = (origin_m - spec_.origin_m) / res;
+  const Eigen::Vector3d centre = target.cast<double>().array() + 0.5;
+  const double length_m = (centre - from).norm() * res;
+  double end_m = length_m - margin_m;
+  if (free_range_m > 0) end_m = std::min(end_m, free_range_m);
+  if (end_m <= 0) return;
+  const Eigen::Vector3d to = from + (centre - from) * (end_m / length_m);
+  const Eigen::Vector3d dir = (centre - from).normalized();
+  const bool test_radius = clear_radius_voxels < 0.8661;
+  const double radius_sq = clear_radius_voxels * clear_radius_voxels;
+  const std::uint32_t free_stamp = frame_stamp_;
+  traverse_voxels(from, to, [&](const Eigen::Vector3i& key) {
+    if (key == target) return false;
+    if (!contains(key)) return true;
+    const size_t i = index(key);
+    if (stamps_[i] == free_stamp || stamps_[i] == free_stamp + 1) return true;
+    if (test_radius) {
+      const Eigen::Vector3d offset = key.cast<double>().array() + 0.5 - from.array();
+      if (offset.cross(dir).squaredNorm() > radius_sq) return true;
+    }
+    stamps_[i] = free_stamp;
+    free_.push_back(std::uint32_t(i));
+    return true;
+  });
+}
+
+void OccupancyGrid::trace_all(const Eigen::Vector3d& origin_m,
+                              const std::vector<Eigen::Vector3i>& cut_targets,
+                              const InsertParams& params) {
+  for (const Eigen::Vector3i& key : endpoint_keys_) {
+    trace_free(origin_m, key, params.free_range_m, params.surface_margin_m,
+               params.clear_radius_voxels);
+  }
+  // A ray cut at the maximum range holds no hit: it clears up to the cut (within the cap).
+  const double cut_range = params.free_range_m > 0
+                               ? std::min(params.free_range_m, params.max_range_m)
+                               : params.max_range_m;
+  for (const Eigen::Vector3i& key : cut_targets) {
+    trace_free(origin_m, key, cut_range, 0.0, params.clear_radius_voxels);
+  }
+}
+
+InsertStats OccupancyGrid::finish_frame(InsertStats stats) {
+  for (std::uint32_t i : free_) {
+    const float lo = std::isnan(log_odds_[i]) ? 0.0f : log_odds_[i];
+    log_odds_[i] = std::max(lo + miss_lo_, min_lo_);
+  }
+  for (std::uint32_t i : endpoints_) {
+    const float lo = std::isnan(log_odds_[i]) ? 0.0f : log_odds_[i];
+    log_odds_[i] = std::min(lo + hit_lo_, max_lo_);
+  }
+  stats.endpoint_voxels = endpoints_.size();
+  stats.free_voxels = free_.size();
+  ++frames_;
+  return stats;
+}
+
+InsertStats OccupancyGrid::insert_points(const std::vector<Eigen::Vector3f>& points_world_m,
+                                         const Eigen::Vector3d& origin_m,
+                                         const InsertParams& params) {
+  begin_frame();
+  InsertStats stats;
+  std::vector<Eigen::Vector3i> cut_targets;
+  for (const Eigen::Vector3f& pf : points_world_m) {
+    ++stats.points;
+    const Eigen::Vector3d p = pf.cast<double>();
+    if (!p.allFinite()) {
+      ++stats.skipped_invalid;
+      continue;
+    }
+    const double range = (p - origin_m).norm();
+    if (range > params.max_range_m) {
+      ++stats.skipped_beyond_range;
+      cut_targets.push_back(key_of(origin_m + (p - origin_m) * (params.max_range_m / range)));
+      continue;
+    }
+    const Eigen::Vector3i key = key_of(p);
+    if (!contains(key)) {
+      ++stats.skipped_outside_grid;
+      continue;
+    }
+    if (mark_endpoint(index(key))) endpoint_keys_.push_back(key);
+  }
+  trace_all(origin_m, cut_targets, params);
+  return finish_frame(stats);
+}
+
+InsertStats OccupancyGrid::insert_depth(const DepthImage& depth, const CameraIntrinsics& intrinsics,
+                                        const Transform& T_world_camera,
+                                        const InsertParams& params) {
+  if (depth.width != intrinsics.width || depth.height != intrinsics.height) {
+    throw std::invalid_argument("insert_depth: image size differs from the intrinsics");
+  }
+  begin_frame();
+  InsertStats stats;
+  const Eigen::Vector3d origin = T_world_camera.translation();
+  const Eigen::Matrix3d R = T_world_camera.linear();
+  const double inv_res = 1.0 / spec_.resolution_m;
+  // Work in voxel units: p_vox = (R * ray * z + origin - grid_origin) / res.
+  const Eigen::Matrix3d R_vox = R * inv_res;
+  const Eigen::Vector3d t_vox = (origin - spec_.origin_m) * inv_res;
+  const double max_range_sq = params.max_range_m * params.max_range_m;
+  std::vector<Eigen::Vector3i> cut_targets;
+  for (int v = 0; v < depth.height; ++v) {
+    const double ry = (v + 0.5 - intrinsics.cy) / intrinsics.fy;
+    for (int u = 0; u < depth.width; ++u) {
+      ++stats.points;
+      const float z = depth.at(u, v);
+      if (!(z > 0.0f) || !std::isfinite(z)) {
+        ++stats.skipped_invalid;
+        continue;
+      }
+      const double rx = (u + 0.5 - intrinsics.cx) / intrinsics.fx;
+      const Eigen::Vector3d ray(rx * z, ry * z, z);
+      const double range_sq = ray.squaredNorm();
+      if (range_sq > max_range_sq) {
+        ++stats.skipped_beyond_range;
+        const Eigen::Vector3d cut =
+            R_vox * (ray * (params.max_range_m / std::sqrt(range_sq))) + t_vox;
+        cut_targets.emplace_back(int(std::floor(cut.x())), int(std::floor(cut.y())),
+                                 int(std::floor(cut.z())));
+        continue;
+      }
+      const Eigen::Vector3d p = R_vox * ray + t_vox;
+      const Eigen::Vector3i key(int(std::floor(p.x())), int(std::floor(p.y())),
+                                int(std::floor(p.z())));
+      if (!contains(key)) {
+        ++stats.skipped_outside_grid;
+        continue;
+      }
+      if (mark_endpoint(index(key))) endpoint_keys_.push_back(key);
+    }
+  }
+  trace_all(origin, cut_targets, params);
+  return finish_frame(stats);
+}
+
+void OccupancyGrid::save(const std::filesystem::path& path) const {
+  std::vector<std::byte> bytes;
+  auto put = [&](const void* data, size_t size) {
+    const auto* p = static_cast<const std::byte*>(data);
+    bytes.insert(bytes.end(), p, p + size);
+  };
+  const std::uint32_t version = 1;
+  put(kMagic, sizeof kMagic);
+  put(&version, sizeof version);
+  put(spec_.origin_m.data(), 3 * sizeof(double));
+  put(&spec_.resolution_m, sizeof(double));
+  put(spec_.dims.data(), 3 * sizeof(std::int32_t));
+  const double probabilities[5] = {params_.hit, params_.miss, params_.clamp_min, params_.clamp_max,
+                                   params_.threshold};
+  put(probabilities, sizeof probabilities);
+  put(&frames_, sizeof frames_);
+  put(log_odds_.data(), log_odds_.size() * sizeof(float));
+  const std::uint64_t checksum = fnv1a(log_odds_.data(), log_odds_.size() * sizeof(float));
+  put(&checksum, sizeof checksum);
+  write_file_atomic(path, bytes);
+}
+
+OccupancyGrid OccupancyGrid::load(const std::filesystem::path& path, size_t memory_budget_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw GridError(path.string() + ": cannot read the file");
+  const auto fail = [&](const std::string& what) -> GridError {
+    return GridError(path.string() + ": " + what);
+  };
+  char magic[sizeof kMagic];
+  std::uint32_t version = 0;
+  GridSpec spec;
+  double probabilities[5];
+  std::int64_t frames = 0;
+  in.read(magic, sizeof magic);
+  if (!in || std::memcmp(magic, kMagic, sizeof kMagic) != 0) {
+    throw fail("not a rescue occupancy grid (bad magic bytes)");
+  }
+  in.read(reinterpret_cast<char*>(&version), sizeof version);
+  if (!in || version != 1) throw fail("unsupported grid version " + std::to_string(version));
+  in.read(reinterpret_cast<char*>(spec.origin_m.data()), 3 * sizeof(double));
+  in.read(reinterpret_cast<char*>(&spec.resolution_m), sizeof(double));
+  in.read(reinterpret_cast<char*>(spec.dims.data()), 3 * sizeof(std::int32_t));
+  in.read(reinterpret_cast<char*>(probabilities), sizeof probabilities);
+  in.read(reinterpret_cast<char*>(&frames), sizeof frames);
+  if (!in) throw fail("truncated grid header");
+  OccupancyParams params{probabilities[0], probabilities[1], probabilities[2], probabilities[3],
+                         probabilities[4]};
+  OccupancyGrid grid = [&] {
+    try {
+      return OccupancyGrid(spec, params, memory_budget_bytes);
+    } catch (const GridError& e) {
+      throw fail(e.what());
+    }
+  }();
+  in.read(reinterpret_cast<char*>(grid.log_odds_.data()),
+          std::streamsize(grid.log_odds_.size() * sizeof(float)));
+  std::uint64_t checksum = 0;
+  in.read(reinterpret_cast<char*>(&checksum), sizeof checksum);
+  if (!in) throw fail("truncated grid data (the file ends before its voxels do)");
+  if (in.peek() != std::char_traits<char>::eof()) throw fail("trailing bytes after the grid");
+  if (checksum != fnv1a(grid.log_odds_.data(), grid.log_odds_.size() * sizeof(float))) {
+    throw fail("checksum mismatch (the file is damaged)");
+  }
+  grid.frames_ = frames;
+  return grid;
+}
+
+}  // namespace rescue

@@ -1,0 +1,160 @@
+#pragma once
+// A dense 3D occupancy grid with OctoMap's probabilistic log-odds update, filled from depth
+// frames the way the source study does it: the frame's endpoints are binned to voxels first
+// (each touched once), then every endpoint voxel gets an exact voxel-by-voxel ray (3D DDA)
+// from the camera; the voxels passed become free, the endpoints occupied, and within one
+// frame occupied wins over free. The cost of a frame depends on the frame, not on the grid's
+// size: per-voxel frame stamps replace any clearing of whole-grid buffers.
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/camera_intrinsics.hpp"
+#include "engine/image.hpp"
+#include "engine/pose.hpp"
+
+namespace rescue {
+
+// Thrown for a grid that does not fit its memory budget or a grid file that cannot be read.
+class GridError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Voxel (i, j, k) covers origin + resolution * [i, i+1) x [j, j+1) x [k, k+1), world frame.
+struct GridSpec {
+  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();
+  double resolution_m = 0.1;
+  Eigen::Vector3i dims = Eigen::Vector3i::Zero();  // voxels per axis
+  size_t voxel_count() const { return size_t(dims.x()) * dims.y() * dims.z(); }
+  bool operator==(const GridSpec&) const = default;
+};
+
+// OctoMap's defaults (probabilities; stored as log-odds).
+struct OccupancyParams {
+  double hit = 0.7;
+  double miss = 0.4;
+  double clamp_min = 0.1192;
+  double clamp_max = 0.971;
+  double threshold = 0.5;  // occupied when the probability is above it
+};
+
+struct InsertParams {
+  double max_range_m = 3.5;  // endpoints farther than this are cut: no hit, free up to the cut
+  // Rays clear free space only up to this distance from the camera. From a camera 0.4 m above
+  // the floor a ray to a floor point 3 m away meets the floor at ~7 deg and grazes the floor's
+  // voxels before its endpoint, marking them free; capping the cleared length removes most of
+  // that artefact (README, "Metric map"). <= 0: clear up to the endpoint.
+  double free_range_m = 2.5;
+  // Rays stop clearing this far short of their endpoint. The floor just in front of the robot
+  // is nearer than the sensor's minimum range, so it gets no hits, while rays to the floor a
+  // little farther pass through its voxels' upper halves: without a margin the robot's own
+  // path is carved free frame after frame (measured: two thirds of the floor voxels in view).
+  // 0: clear up to the endpoint voxel (OctoMap's behaviour).
+  double surface_margin_m = 0.15;
+  // A ray clears a voxel only if it passes within this distance of the voxel's centre, in
+  // voxels. A surface a centimetre below a voxel's top (the 0.339 m platform in a 0.25-0.35 m
+  // voxel) leaves a thin slice of air that grazing rays cross; they would carve away a voxel
+  // that is mostly solid. sqrt(3)/2 (0.87) or more clears every voxel passed (OctoMap's).
+  double clear_radius_voxels = 0.45;
+};
+
+enum class VoxelState : std::uint8_t { unknown = 0, free = 1, occupied = 2 };
+
+struct InsertStats {
+  size_t points = 0;                // pixels (or points) offered
+  size_t skipped_invalid = 0;       // zero or non-finite depth
+  size_t skipped_beyond_range = 0;  // cut at max range (they still cleared space)
+  size_t skipped_outside_grid = 0;  // endpoint outside the grid's bounds
+  size_t endpoint_voxels = 0;       // unique occupied voxels this frame
+  size_t free_voxels = 0;           // unique free voxels this frame
+  InsertStats& operator+=(const InsertStats& o);
+};
+
+struct VoxelCounts {
+  size_t occupied = 0, free = 0, unknown = 0;
+};
+
+class OccupancyGrid {
+ public:
+  // Allocates the grid; throws GridError naming the sizes if it needs more than
+  // memory_budget_bytes (the log-odds and stamp arrays: 8 bytes per voxel).
+  OccupancyGrid(const GridSpec& spec, const OccupancyParams& params,
+                size_t memory_budget_bytes = size_t(1) << 30);
+
+  // A grid over an axis-aligned box (world frame, m) with `margin_m` around it, aligned so
+  // that planes at multiples of the resolution plus half a voxel (the arena's wall faces and
+  // floor at z = 0) fall inside voxels rather than on their boundaries.
+  static GridSpec spec_for_box(const Eigen::Vector3d& min_m, const Eigen::Vector3d& max_m,
+                               double resolution_m, double margin_m);
+
+  // Inserts one depth frame seen from T_world_camera (optical frame).
+  InsertStats insert_depth(const DepthImage& depth, const CameraIntrinsics& intrinsics,
+                           const Transform& T_world_camera, const InsertParams& params);
+  // Inserts world-frame points seen from `origin_m`.
+  InsertStats insert_points(const std::vector<Eigen::Vector3f>& points_world_m,
+                            const Eigen::Vector3d& origin_m, const InsertParams& params);
+
+  const GridSpec& spec() const { return spec_; }
+  const OccupancyParams& params() const { return params_; }
+  bool contains(const Eigen::Vector3i& key) const {
+    return (key.array() >= 0).all() && (key.array() < spec_.dims.array()).all();
+  }
+  size_t index(const Eigen::Vector3i& key) const {
+    return (size_t(key.z()) * spec_.dims.y() + key.y()) * spec_.dims.x() + key.x();
+  }
+  Eigen::Vector3i key_of(const Eigen::Vector3d& point_m) const;
+  Eigen::Vector3d centre_of(const Eigen::Vector3i& key) const;
+  VoxelState state(size_t index) const;
+  VoxelState state(const Eigen::Vector3i& key) const { return state(index(key)); }
+  // Log-odds of a voxel; NaN while unknown.
+  float log_odds(size_t index) const { return log_odds_[index]; }
+  VoxelCounts counts() const;
+  std::int64_t frames_inserted() const { return frames_; }
+
+  // The raw grid file (README documents the layout); written atomically.
+  void save(const std::filesystem::path& path) const;
+  // Loads a grid file; throws GridError for a missing, truncated or foreign file.
+  static OccupancyGrid load(const std::filesystem::path& path,
+                            size_t memory_budget_bytes = size_t(1) << 30);
+
+ private:
+  void begin_frame();
+  // Marks `key` as this frame's endpoint; returns false if it already was.
+  bool mark_endpoint(size_t index);
+  // Clears the voxels from the origin towards the target voxel's centre, stopping
+  // `free_range_m` from the origin (<= 0: no cap) and `margin_m` short of the centre, clearing
+  // only voxels whose centre is within clear_radius_voxels of the ray; never clears the
+  // target voxel itself.
+  void trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vector3i& target,
+                  double free_range_m, double margin_m, double clear_radius_voxels);
+  // Traces this frame's endpoint rays and the rays cut at the maximum range.
+  void trace_all(const Eigen::Vector3d& origin_m, const std::vector<Eigen::Vector3i>& cut_targets,
+                 const InsertParams& params);
+  InsertStats finish_frame(InsertStats stats);
+
+  GridSpec spec_;
+  OccupancyParams params_;
+  float hit_lo_, miss_lo_, min_lo_, max_lo_, threshold_lo_;
+  std::vector<float> log_odds_;        // NaN = unknown
+  std::vector<std::uint32_t> stamps_;  // 2 * frame (+1 for an endpoint) of the last touch
+  std::uint32_t frame_stamp_ = 0;
+  std::int64_t frames_ = 0;
+  std::vector<std::uint32_t> endpoints_, free_;  // this frame's unique voxels (indices)
+  std::vector<Eigen::Vector3i> endpoint_keys_;
+};
+
+// Visits the voxels a segment passes through, from the one holding `from` to the one holding
+// `to`, in order (3D DDA, Amanatides & Woo). Ties step every tied axis at once, so a segment
+// through an edge or corner visits no voxel it only touches. Coordinates in voxel units
+// (voxel (i, j, k) covers [i, i+1) x ...). `visit` returns false to stop early.
+template <typename Visit>
+void traverse_voxels(const Eigen::Vector3d& from, const Eigen::Vector3d& to, Visit&& visit);
+
+}  // namespace rescue
+
+#include "mapping/voxel_traversal.inl"
