@@ -4,6 +4,7 @@ add_library(rescue_app
   bench.cpp
   frame_dump.cpp
   image_files.cpp
+  map_bench.cpp
   metric_mapper.cpp
   mission.cpp
   octomap_export.cpp

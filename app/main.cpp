@@ -6,6 +6,7 @@
 
 #include "app/bench.hpp"
 #include "app/frame_dump.hpp"
+#include "app/map_bench.hpp"
 #include "app/mission.hpp"
 #include "engine/log.hpp"
 #include "engine/yaml_fields.hpp"
@@ -102,6 +103,23 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
+  MapBenchOptions map_bench;
+  map_bench.arena_path = default_arena;
+  map_bench.robot_path = default_robot;
+  CLI::App* map_bench_cmd = app.add_subcommand(
+      "bench-map", "Occupancy grid against OctoMap on identical recorded depth frames");
+  map_bench_cmd->add_option("--arena", map_bench.arena_path, "Arena file")->capture_default_str();
+  map_bench_cmd->add_option("--robot", map_bench.robot_path, "Robot file")->capture_default_str();
+  map_bench_cmd->add_option("--frames", map_bench.frames, "Frames to record")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  map_bench_cmd->add_option("--every", map_bench.every, "Record every N-th camera frame")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  bool skip_octomap_default = false;
+  map_bench_cmd->add_flag("--skip-octomap-default", skip_octomap_default,
+                          "Leave out OctoMap's slow default mode");
+
   std::filesystem::path check_path;
   CLI::App* check_cmd = app.add_subcommand("check", "Validate an arena file and summarise it");
   check_cmd->add_option("arena", check_path, "Arena file")->required();
@@ -124,6 +142,11 @@ int main(int argc, char** argv) {
     }
     if (*bench_cmd) {
       run_bench(bench);
+      return 0;
+    }
+    if (*map_bench_cmd) {
+      map_bench.octomap_default = !skip_octomap_default;
+      run_map_bench(map_bench);
       return 0;
     }
     if (*check_cmd) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "engine/atomic_file.hpp"
@@ -120,15 +121,26 @@ VoxelCounts OccupancyGrid::counts() const {
 }
 
 void OccupancyGrid::begin_frame() {
-  frame_stamp_ += 2;
+  frame_stamp_ += kStampStep;
   endpoints_.clear();
   endpoint_keys_.clear();
   free_.clear();
 }
 
+std::uint32_t OccupancyGrid::flags_of(size_t index) const {
+  const std::uint32_t stamp = stamps_[index];
+  return (stamp & ~kFlagMask) == frame_stamp_ ? stamp & kFlagMask : 0u;
+}
+
+bool OccupancyGrid::mark(size_t index, std::uint32_t flag) {
+  const std::uint32_t flags = flags_of(index);
+  if (flags & flag) return false;
+  stamps_[index] = frame_stamp_ | flags | flag;
+  return true;
+}
+
 bool OccupancyGrid::mark_endpoint(size_t index) {
-  if (stamps_[index] == frame_stamp_ + 1) return false;
-  stamps_[index] = frame_stamp_ + 1;
+  if (!mark(index, kEndpoint)) return false;
   endpoints_.push_back(std::uint32_t(index));
   return true;
 }
@@ -146,20 +158,27 @@ void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vec
   const Eigen::Vector3d dir = (centre - from).normalized();
   const bool test_radius = clear_radius_voxels < 0.8661;
   const double radius_sq = clear_radius_voxels * clear_radius_voxels;
-  const std::uint32_t free_stamp = frame_stamp_;
   traverse_voxels(from, to, [&](const Eigen::Vector3i& key) {
     if (key == target) return false;
     if (!contains(key)) return true;
     const size_t i = index(key);
-    if (stamps_[i] == free_stamp || stamps_[i] == free_stamp + 1) return true;
+    if (flags_of(i) & (kEndpoint | kFree)) return true;
     if (test_radius) {
       const Eigen::Vector3d offset = key.cast<double>().array() + 0.5 - from.array();
       if (offset.cross(dir).squaredNorm() > radius_sq) return true;
     }
-    stamps_[i] = free_stamp;
+    mark(i, kFree);
     free_.push_back(std::uint32_t(i));
     return true;
   });
+}
+
+void OccupancyGrid::add_cut_target(const Eigen::Vector3i& key,
+                                   std::vector<Eigen::Vector3i>& cut_targets) {
+  // Rays cut at the same voxel clear the same voxels: trace one. Cuts outside the grid are
+  // few (the grid holds the arena) and are kept as they come.
+  if (contains(key) && !mark(index(key), kCut)) return;
+  cut_targets.push_back(key);
 }
 
 void OccupancyGrid::trace_all(const Eigen::Vector3d& origin_m,
@@ -209,7 +228,7 @@ InsertStats OccupancyGrid::insert_points(const std::vector<Eigen::Vector3f>& poi
     const double range = (p - origin_m).norm();
     if (range > params.max_range_m) {
       ++stats.skipped_beyond_range;
-      cut_targets.push_back(key_of(origin_m + (p - origin_m) * (params.max_range_m / range)));
+      add_cut_target(key_of(origin_m + (p - origin_m) * (params.max_range_m / range)), cut_targets);
       continue;
     }
     const Eigen::Vector3i key = key_of(p);
@@ -231,42 +250,53 @@ InsertStats OccupancyGrid::insert_depth(const DepthImage& depth, const CameraInt
   }
   begin_frame();
   InsertStats stats;
+  stats.points = depth.pixels.size();
   const Eigen::Vector3d origin = T_world_camera.translation();
-  const Eigen::Matrix3d R = T_world_camera.linear();
+  // Voxel coordinates of a pixel's point: p = t + z * (B_v + u * A), with A and B_v the
+  // camera's ray through pixel (u, v) at unit depth, rotated into the grid and scaled to voxels.
   const double inv_res = 1.0 / spec_.resolution_m;
-  // Work in voxel units: p_vox = (R * ray * z + origin - grid_origin) / res.
-  const Eigen::Matrix3d R_vox = R * inv_res;
-  const Eigen::Vector3d t_vox = (origin - spec_.origin_m) * inv_res;
-  const double max_range_sq = params.max_range_m * params.max_range_m;
+  const Eigen::Matrix3d R_vox = T_world_camera.linear() * inv_res;
+  const Eigen::Vector3f t = ((origin - spec_.origin_m) * inv_res).cast<float>();
+  const Eigen::Vector3f A = (R_vox.col(0) / intrinsics.fx).cast<float>();
+  const float max_range_sq = float(params.max_range_m * params.max_range_m);
+  const float inv_fx = float(1.0 / intrinsics.fx);
+  const float dims_x = float(spec_.dims.x()), dims_y = float(spec_.dims.y());
+  const float dims_z = float(spec_.dims.z());
   std::vector<Eigen::Vector3i> cut_targets;
+  size_t previous_index = std::numeric_limits<size_t>::max();
   for (int v = 0; v < depth.height; ++v) {
     const double ry = (v + 0.5 - intrinsics.cy) / intrinsics.fy;
+    const double rx0 = (0.5 - intrinsics.cx) / intrinsics.fx;
+    const Eigen::Vector3f B = (R_vox * Eigen::Vector3d(rx0, ry, 1.0)).cast<float>();
+    const float ry_sq_plus_1 = float(ry * ry + 1.0);
+    const float* row = depth.pixels.data() + size_t(v) * depth.width;
     for (int u = 0; u < depth.width; ++u) {
-      ++stats.points;
-      const float z = depth.at(u, v);
+      const float z = row[u];
       if (!(z > 0.0f) || !std::isfinite(z)) {
         ++stats.skipped_invalid;
         continue;
       }
-      const double rx = (u + 0.5 - intrinsics.cx) / intrinsics.fx;
-      const Eigen::Vector3d ray(rx * z, ry * z, z);
-      const double range_sq = ray.squaredNorm();
+      const float rx = float(rx0) + float(u) * inv_fx;
+      const float range_sq = z * z * (rx * rx + ry_sq_plus_1);
+      const Eigen::Vector3f p = t + z * (B + float(u) * A);
       if (range_sq > max_range_sq) {
         ++stats.skipped_beyond_range;
-        const Eigen::Vector3d cut =
-            R_vox * (ray * (params.max_range_m / std::sqrt(range_sq))) + t_vox;
-        cut_targets.emplace_back(int(std::floor(cut.x())), int(std::floor(cut.y())),
-                                 int(std::floor(cut.z())));
+        const Eigen::Vector3f cut = t + (p - t) * (float(params.max_range_m) / std::sqrt(range_sq));
+        add_cut_target(Eigen::Vector3i(int(std::floor(cut.x())), int(std::floor(cut.y())),
+                                       int(std::floor(cut.z()))),
+                       cut_targets);
         continue;
       }
-      const Eigen::Vector3d p = R_vox * ray + t_vox;
-      const Eigen::Vector3i key(int(std::floor(p.x())), int(std::floor(p.y())),
-                                int(std::floor(p.z())));
-      if (!contains(key)) {
+      if (!(p.x() >= 0.0f && p.y() >= 0.0f && p.z() >= 0.0f && p.x() < dims_x && p.y() < dims_y &&
+            p.z() < dims_z)) {
         ++stats.skipped_outside_grid;
         continue;
       }
-      if (mark_endpoint(index(key))) endpoint_keys_.push_back(key);
+      const Eigen::Vector3i key(int(p.x()), int(p.y()), int(p.z()));  // >= 0: truncation floors
+      const size_t i = index(key);
+      if (i == previous_index) continue;  // neighbouring pixels often share a voxel
+      previous_index = i;
+      if (mark_endpoint(i)) endpoint_keys_.push_back(key);
     }
   }
   trace_all(origin, cut_targets, params);

@@ -123,9 +123,16 @@ class OccupancyGrid {
                             size_t memory_budget_bytes = size_t(1) << 30);
 
  private:
+  // Per-voxel stamps: the frame number in the high bits, this frame's flags in the low three.
+  static constexpr std::uint32_t kEndpoint = 1, kFree = 2, kCut = 4, kFlagMask = 7;
+  static constexpr std::uint32_t kStampStep = 8;
   void begin_frame();
-  // Marks `key` as this frame's endpoint; returns false if it already was.
+  std::uint32_t flags_of(size_t index) const;   // this frame's flags of a voxel
+  bool mark(size_t index, std::uint32_t flag);  // false if the flag was already set
+  // Marks the voxel as this frame's endpoint; returns false if it already was.
   bool mark_endpoint(size_t index);
+  // Keeps one ray per voxel where rays are cut at the maximum range.
+  void add_cut_target(const Eigen::Vector3i& key, std::vector<Eigen::Vector3i>& cut_targets);
   // Clears the voxels from the origin towards the target voxel's centre, stopping
   // `free_range_m` from the origin (<= 0: no cap) and `margin_m` short of the centre, clearing
   // only voxels whose centre is within clear_radius_voxels of the ray; never clears the
@@ -141,7 +148,7 @@ class OccupancyGrid {
   OccupancyParams params_;
   float hit_lo_, miss_lo_, min_lo_, max_lo_, threshold_lo_;
   std::vector<float> log_odds_;        // NaN = unknown
-  std::vector<std::uint32_t> stamps_;  // 2 * frame (+1 for an endpoint) of the last touch
+  std::vector<std::uint32_t> stamps_;  // see kStampStep
   std::uint32_t frame_stamp_ = 0;
   std::int64_t frames_ = 0;
   std::vector<std::uint32_t> endpoints_, free_;  // this frame's unique voxels (indices)
