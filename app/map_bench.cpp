@@ -130,9 +130,13 @@ void run_map_bench(const MapBenchOptions& options) {
   const OccupancyGrid& ours = *ours_grid;
   const octomap::OcTree& fast = *fast_tree;
 
+  // confusion[ours][theirs], states as VoxelState (unknown, free, occupied).
+  size_t confusion[3][3] = {};
   auto disagreement = [&](const OccupancyGrid& grid, const octomap::OcTree& tree, size_t& known) {
     size_t differ = 0;
     known = 0;
+    for (auto& row_counts : confusion)
+      for (size_t& c : row_counts) c = 0;
     const Eigen::Vector3i dims = grid.spec().dims;
     for (int z = 0; z < dims.z(); ++z)
       for (int y = 0; y < dims.y(); ++y)
@@ -145,6 +149,7 @@ void run_map_bench(const MapBenchOptions& options) {
                                     : tree.isNodeOccupied(node) ? VoxelState::occupied
                                                                 : VoxelState::free;
           const VoxelState mine = grid.state(key);
+          ++confusion[int(mine)][int(theirs)];
           if (mine == VoxelState::unknown && theirs == VoxelState::unknown) continue;
           ++known;
           differ += mine != theirs;
@@ -174,6 +179,12 @@ void run_map_bench(const MapBenchOptions& options) {
       "voxels classified differently from OctoMap discretize: %zu of %zu known (%.3f %%, "
       "target < 0.5 %%)\n",
       differ_fast, known, 100.0 * double(differ_fast) / double(std::max<size_t>(known, 1)));
+  const char* names[3] = {"unknown", "free", "occupied"};
+  std::printf("  ours \\ OctoMap discretize: %10s %10s %10s\n", names[0], names[1], names[2]);
+  for (int a = 0; a < 3; ++a) {
+    std::printf("  %-26s %10zu %10zu %10zu\n", names[a], confusion[a][0], confusion[a][1],
+                confusion[a][2]);
+  }
   if (options.octomap_default) {
     const size_t differ_slow = disagreement(ours, *slow_tree, known);
     std::printf(

@@ -146,7 +146,8 @@ bool OccupancyGrid::mark_endpoint(size_t index) {
 }
 
 void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vector3i& target,
-                               double free_range_m, double margin_m, double clear_radius_voxels) {
+                               double free_range_m, double margin_m, double clear_radius_voxels,
+                               bool exclude_end_voxel) {
   const double res = spec_.resolution_m;
   const Eigen::Vector3d from = (origin_m - spec_.origin_m) / res;
   const Eigen::Vector3d centre = target.cast<double>().array() + 0.5;
@@ -155,11 +156,13 @@ void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vec
   if (free_range_m > 0) end_m = std::min(end_m, free_range_m);
   if (end_m <= 0) return;
   const Eigen::Vector3d to = from + (centre - from) * (end_m / length_m);
+  const Eigen::Vector3i end_key(int(std::floor(to.x())), int(std::floor(to.y())),
+                                int(std::floor(to.z())));
   const Eigen::Vector3d dir = (centre - from).normalized();
   const bool test_radius = clear_radius_voxels < 0.8661;
   const double radius_sq = clear_radius_voxels * clear_radius_voxels;
   traverse_voxels(from, to, [&](const Eigen::Vector3i& key) {
-    if (key == target) return false;
+    if (key == target || (exclude_end_voxel && key == end_key)) return false;
     if (!contains(key)) return true;
     const size_t i = index(key);
     if (flags_of(i) & (kEndpoint | kFree)) return true;
@@ -175,8 +178,9 @@ void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vec
 
 void OccupancyGrid::add_cut_target(const Eigen::Vector3i& key,
                                    std::vector<Eigen::Vector3i>& cut_targets) {
-  // Rays cut at the same voxel clear the same voxels: trace one. Cuts outside the grid are
-  // few (the grid holds the arena) and are kept as they come.
+  // `key` is the far point's own voxel: points in one voxel give one ray (as OctoMap's
+  // discretize mode). Points outside the grid are few (it holds the arena) and kept as they
+  // come.
   if (contains(key) && !mark(index(key), kCut)) return;
   cut_targets.push_back(key);
 }
@@ -186,14 +190,14 @@ void OccupancyGrid::trace_all(const Eigen::Vector3d& origin_m,
                               const InsertParams& params) {
   for (const Eigen::Vector3i& key : endpoint_keys_) {
     trace_free(origin_m, key, params.free_range_m, params.surface_margin_m,
-               params.clear_radius_voxels);
+               params.clear_radius_voxels, false);
   }
-  // A ray cut at the maximum range holds no hit: it clears up to the cut (within the cap).
-  const double cut_range = params.free_range_m > 0
-                               ? std::min(params.free_range_m, params.max_range_m)
-                               : params.max_range_m;
+  // A ray beyond the maximum range holds no hit: it clears towards its point's voxel up to
+  // the cut, the voxel holding the cut excluded (as OctoMap does), within the free-range cap.
+  const bool capped = params.free_range_m > 0 && params.free_range_m < params.max_range_m;
+  const double cut_range = capped ? params.free_range_m : params.max_range_m;
   for (const Eigen::Vector3i& key : cut_targets) {
-    trace_free(origin_m, key, cut_range, 0.0, params.clear_radius_voxels);
+    trace_free(origin_m, key, cut_range, 0.0, params.clear_radius_voxels, !capped);
   }
 }
 
@@ -228,7 +232,7 @@ InsertStats OccupancyGrid::insert_points(const std::vector<Eigen::Vector3f>& poi
     const double range = (p - origin_m).norm();
     if (range > params.max_range_m) {
       ++stats.skipped_beyond_range;
-      add_cut_target(key_of(origin_m + (p - origin_m) * (params.max_range_m / range)), cut_targets);
+      add_cut_target(key_of(p), cut_targets);
       continue;
     }
     const Eigen::Vector3i key = key_of(p);
@@ -281,9 +285,8 @@ InsertStats OccupancyGrid::insert_depth(const DepthImage& depth, const CameraInt
       const Eigen::Vector3f p = t + z * (B + float(u) * A);
       if (range_sq > max_range_sq) {
         ++stats.skipped_beyond_range;
-        const Eigen::Vector3f cut = t + (p - t) * (float(params.max_range_m) / std::sqrt(range_sq));
-        add_cut_target(Eigen::Vector3i(int(std::floor(cut.x())), int(std::floor(cut.y())),
-                                       int(std::floor(cut.z()))),
+        add_cut_target(Eigen::Vector3i(int(std::floor(p.x())), int(std::floor(p.y())),
+                                       int(std::floor(p.z()))),
                        cut_targets);
         continue;
       }

@@ -136,9 +136,10 @@ class OccupancyGrid {
   // Clears the voxels from the origin towards the target voxel's centre, stopping
   // `free_range_m` from the origin (<= 0: no cap) and `margin_m` short of the centre, clearing
   // only voxels whose centre is within clear_radius_voxels of the ray; never clears the
-  // target voxel itself.
+  // target voxel itself, nor, with exclude_end_voxel, the voxel where the ray stops.
   void trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vector3i& target,
-                  double free_range_m, double margin_m, double clear_radius_voxels);
+                  double free_range_m, double margin_m, double clear_radius_voxels,
+                  bool exclude_end_voxel);
   // Traces this frame's endpoint rays and the rays cut at the maximum range.
   void trace_all(const Eigen::Vector3d& origin_m, const std::vector<Eigen::Vector3i>& cut_targets,
                  const InsertParams& params);
