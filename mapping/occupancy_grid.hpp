@@ -154,6 +154,7 @@ class OccupancyGrid {
   std::int64_t frames_ = 0;
   std::vector<std::uint32_t> endpoints_, free_;  // this frame's unique voxels (indices)
   std::vector<Eigen::Vector3i> endpoint_keys_;
+  std::vector<std::int32_t> row_codes_;  // insert_depth's per-row scratch
 };
 
 // Visits the voxels a segment passes through, from the one holding `from` to the one holding
