@@ -10,6 +10,7 @@
 #include "app/mission.hpp"
 #include "engine/log.hpp"
 #include "engine/yaml_fields.hpp"
+#include "mapping/occupancy_grid.hpp"
 #include "world/arena_file.hpp"
 #include "world/arena_model.hpp"
 
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
   mission_cmd->add_flag("--steer-by-truth", mission.steer_by_ground_truth,
                         "Steer by the true pose instead of wheel odometry");
   bool no_depth_noise = false;
+  double map_memory_mb = 1024.0;
   mission_cmd->add_flag("--no-depth-noise", no_depth_noise, "Exact depth (no sensor noise)");
   mission_cmd->add_flag("--map-by-truth", mission.map_by_ground_truth,
                         "Build the metric map from the true camera pose instead of odometry");
@@ -129,6 +131,7 @@ int main(int argc, char** argv) {
   try {
     if (*mission_cmd) {
       mission.depth_noise = !no_depth_noise;
+      mission.map.memory_budget_bytes = static_cast<size_t>(map_memory_mb * 1024.0 * 1024.0);
       const MissionResult result = run_mission(mission);
       std::cout << mission_summary(result.report);
       if (!result.report_path.empty())
@@ -159,6 +162,9 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const ConfigError& e) {
+    log_error(e.what());
+    return kExitBadInput;
+  } catch (const GridError& e) {  // a map that does not fit its memory budget, a bad grid file
     log_error(e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {

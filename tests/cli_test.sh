@@ -38,6 +38,10 @@ printf 'format: rescue-robot/1\n' >"$work/robot.yaml"
 expect_exit 2 "malformed robot file" "$rescue" mission --robot "$work/robot.yaml" --out "$work/out"
 grep -q "robot.yaml:1: missing required field 'name'" "$work/stderr" || fail "robot error: $(cat "$work/stderr")"
 
+expect_exit 2 "a metric map over its memory budget" "$rescue" mission --resolution 0.005 --out "$work/out"
+grep -q "over the memory budget of 1024.0 MB" "$work/stderr" || fail "memory budget: $(cat "$work/stderr")"
+[[ ! -e "$work/out" ]] || fail "a refused map wrote output"
+
 expect_exit 0 "check the shipped arenas" "$rescue" check "$assets/arenas/small_6x4.yaml"
 expect_exit 0 "check the large arena" "$rescue" check "$assets/arenas/large_52x15.yaml"
 
