@@ -176,6 +176,20 @@ void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vec
   });
 }
 
+Eigen::Vector3i OccupancyGrid::cut_target_key(const Eigen::Vector3d& far_vox,
+                                              const Eigen::Vector3d& origin_vox,
+                                              double max_range_vox) const {
+  // The far point's voxel when it lies in the grid; else the voxel where the ray is cut,
+  // whose coordinates stay small (a far point may be anywhere, up to 1e30 m).
+  const Eigen::Vector3d dims = spec_.dims.cast<double>();
+  const bool inside = (far_vox.array() >= 0.0).all() && (far_vox.array() < dims.array()).all();
+  const Eigen::Vector3d p =
+      inside
+          ? far_vox
+          : origin_vox + (far_vox - origin_vox) * (max_range_vox / (far_vox - origin_vox).norm());
+  return {int(std::floor(p.x())), int(std::floor(p.y())), int(std::floor(p.z()))};
+}
+
 void OccupancyGrid::add_cut_target(const Eigen::Vector3i& key,
                                    std::vector<Eigen::Vector3i>& cut_targets) {
   // `key` is the far point's own voxel: points in one voxel give one ray (as OctoMap's
@@ -232,7 +246,11 @@ InsertStats OccupancyGrid::insert_points(const std::vector<Eigen::Vector3f>& poi
     const double range = (p - origin_m).norm();
     if (range > params.max_range_m) {
       ++stats.skipped_beyond_range;
-      add_cut_target(key_of(p), cut_targets);
+      const double inv_res = 1.0 / spec_.resolution_m;
+      add_cut_target(
+          cut_target_key((p - spec_.origin_m) * inv_res, (origin_m - spec_.origin_m) * inv_res,
+                         params.max_range_m * inv_res),
+          cut_targets);
       continue;
     }
     const Eigen::Vector3i key = key_of(p);
@@ -315,9 +333,9 @@ InsertStats OccupancyGrid::insert_depth(const DepthImage& depth, const CameraInt
       } else {
         ++stats.skipped_beyond_range;
         const float z = row[u], fu = float(u);
-        add_cut_target(Eigen::Vector3i(int(std::floor(tx + z * (bx + fu * ax))),
-                                       int(std::floor(ty + z * (by + fu * ay))),
-                                       int(std::floor(tz + z * (bz + fu * az)))),
+        const Eigen::Vector3d far(tx + z * (bx + fu * ax), ty + z * (by + fu * ay),
+                                  tz + z * (bz + fu * az));
+        add_cut_target(cut_target_key(far, t.cast<double>(), params.max_range_m * inv_res),
                        cut_targets);
       }
     }

@@ -131,6 +131,9 @@ class OccupancyGrid {
   bool mark(size_t index, std::uint32_t flag);  // false if the flag was already set
   // Marks the voxel as this frame's endpoint; returns false if it already was.
   bool mark_endpoint(size_t index);
+  // The voxel a ray beyond the maximum range is traced towards (voxel coordinates).
+  Eigen::Vector3i cut_target_key(const Eigen::Vector3d& far_vox, const Eigen::Vector3d& origin_vox,
+                                 double max_range_vox) const;
   // Keeps one ray per voxel where rays are cut at the maximum range.
   void add_cut_target(const Eigen::Vector3i& key, std::vector<Eigen::Vector3i>& cut_targets);
   // Clears the voxels from the origin towards the target voxel's centre, stopping

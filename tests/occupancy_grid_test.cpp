@@ -172,11 +172,11 @@ TEST(OccupancyGrid, BadPointsAreSkippedAndCounted) {
   const std::vector<Eigen::Vector3f> points = {{nan, 0, 0},
                                                {1.0f, 0.0f, 0.5f},
                                                {10.0f, 0.0f, 0.5f},
-                                               {1.0f, 0.0f, 50.0f},
+                                               {1.0f, 0.0f, 1e30f},
                                                {1.0f, 2.5f, 0.5f}};
   const InsertStats stats = grid.insert_points(points, {0.05, 0.05, 0.5}, params);
   EXPECT_EQ(stats.skipped_invalid, 1u);
-  EXPECT_EQ(stats.skipped_beyond_range, 2u);  // 10 m away, 49.5 m away
+  EXPECT_EQ(stats.skipped_beyond_range, 2u);  // 10 m away, 1e30 m away
   EXPECT_EQ(stats.skipped_outside_grid, 1u);  // y = 5 lies beyond the grid's 2 m
   EXPECT_EQ(stats.endpoint_voxels, 1u);
   // A cut ray still clears space up to the cut (within the free range).
@@ -184,6 +184,7 @@ TEST(OccupancyGrid, BadPointsAreSkippedAndCounted) {
   DepthImage depth(4, 4, 0.0f);
   depth.at(1, 1) = nan;
   depth.at(2, 2) = -1.0f;
+  depth.at(3, 3) = std::numeric_limits<float>::infinity();
   const InsertStats image_stats = grid.insert_depth(depth, CameraIntrinsics::from_fov(4, 4, 58, 45),
                                                     Transform::Identity(), params);
   EXPECT_EQ(image_stats.skipped_invalid, 16u);
