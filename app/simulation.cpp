@@ -1,5 +1,7 @@
 #include "app/simulation.hpp"
 
+#include "engine/hash.hpp"
+
 #include <cmath>
 #include <cstring>
 
@@ -24,15 +26,6 @@ std::string_view stop_reason_name(StopReason reason) {
   }
   return "unknown";
 }
-
-namespace {
-
-void hash_bytes(std::uint64_t& hash, const void* data, size_t size) {
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  for (size_t i = 0; i < size; ++i) hash = (hash ^ bytes[i]) * 0x100000001B3ull;
-}
-
-}  // namespace
 
 Simulation::Simulation(const Arena& arena, const RobotParams& robot,
                        const SimulationOptions& options)
@@ -82,7 +75,7 @@ void Simulation::control(std::int64_t) {
                                  Eigen::Quaterniond(T.linear()).x(),
                                  Eigen::Quaterniond(T.linear()).y(),
                                  Eigen::Quaterniond(T.linear()).z()};
-  hash_bytes(pose_hash_, pose_values, sizeof pose_values);
+  pose_hash_ = fnv1a(pose_hash_, pose_values, sizeof pose_values);
   if (override_) {
     robot_->command(*override_);
     return;

@@ -99,7 +99,7 @@ class Simulation {
   std::int64_t frames_ = 0;
   double distance_m_ = 0.0;
   Eigen::Vector3d last_position_m_;
-  std::uint64_t pose_hash_ = 0xCBF29CE484222325ull;
+  std::uint64_t pose_hash_ = 0xCBF29CE484222325ull;  // FNV-1a offset basis (engine/hash.hpp)
 };
 
 }  // namespace rescue

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/atomic_file.hpp"
+#include "engine/hash.hpp"
 
 namespace rescue {
 
@@ -25,13 +26,6 @@ std::string megabytes(size_t bytes) {
   s.precision(1);
   s << std::fixed << double(bytes) / (1024.0 * 1024.0) << " MB";
   return s.str();
-}
-
-std::uint64_t fnv1a(const void* data, size_t size) {
-  std::uint64_t h = 0xCBF29CE484222325ull;
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  for (size_t i = 0; i < size; ++i) h = (h ^ bytes[i]) * 0x100000001B3ull;
-  return h;
 }
 
 }  // namespace
@@ -361,7 +355,8 @@ void OccupancyGrid::save(const std::filesystem::path& path) const {
   put(probabilities, sizeof probabilities);
   put(&frames_, sizeof frames_);
   put(log_odds_.data(), log_odds_.size() * sizeof(float));
-  const std::uint64_t checksum = fnv1a(log_odds_.data(), log_odds_.size() * sizeof(float));
+  const std::uint64_t checksum =
+      fnv1a(kFnvOffset, log_odds_.data(), log_odds_.size() * sizeof(float));
   put(&checksum, sizeof checksum);
   write_file_atomic(path, bytes);
 }
@@ -404,7 +399,7 @@ OccupancyGrid OccupancyGrid::load(const std::filesystem::path& path, size_t memo
   in.read(reinterpret_cast<char*>(&checksum), sizeof checksum);
   if (!in) throw fail("truncated grid data (the file ends before its voxels do)");
   if (in.peek() != std::char_traits<char>::eof()) throw fail("trailing bytes after the grid");
-  if (checksum != fnv1a(grid.log_odds_.data(), grid.log_odds_.size() * sizeof(float))) {
+  if (checksum != fnv1a(kFnvOffset, grid.log_odds_.data(), grid.log_odds_.size() * sizeof(float))) {
     throw fail("checksum mismatch (the file is damaged)");
   }
   grid.frames_ = frames;
