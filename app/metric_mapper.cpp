@@ -20,6 +20,49 @@ GridSpec arena_grid(const ArenaModel& model, const MetricMapOptions& options) {
       options.resolution_m, 0.0);
 }
 
+// Axis-aligned bounds of points (world frame).
+template <typename Points>
+std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds_of(const Points& points) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const Eigen::Vector3d& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return {lo, hi};
+}
+
+std::vector<Eigen::Vector3d> box_corners(const Transform& T, const Eigen::Vector3d& half) {
+  std::vector<Eigen::Vector3d> corners;
+  for (int i = 0; i < 8; ++i) {
+    corners.push_back(T * Eigen::Vector3d((i & 1 ? 1 : -1) * half.x(), (i & 2 ? 1 : -1) * half.y(),
+                                          (i & 4 ? 1 : -1) * half.z()));
+  }
+  return corners;
+}
+
+std::vector<TruthSolid> truth_solids(const ArenaModel& model) {
+  std::vector<TruthSolid> solids;
+  for (const ArenaSolid& solid : model.solids) {
+    std::vector<Eigen::Vector3d> points = solid.bottom_m;
+    points.insert(points.end(), solid.top_m.begin(), solid.top_m.end());
+    if (solid.shape == ArenaSolid::Shape::box) {
+      points = box_corners(solid.T_world_box, solid.half_extents_m);
+    }
+    const auto [lo, hi] = bounds_of(points);
+    solids.push_back(
+        {lo, hi, [&solid](const Eigen::Vector3d& p) { return solid_contains(solid, p); }});
+  }
+  for (const VictimTruth& victim : model.victims) {
+    Transform T = victim.figure.T_world_figure;
+    T.translation() = T * victim.figure.box_centre_m;
+    const auto [lo, hi] = bounds_of(box_corners(T, victim.figure.box_half_extents_m));
+    solids.push_back({lo, hi, [&victim](const Eigen::Vector3d& p) {
+                        return figure_contains(victim.figure, p);
+                      }});
+  }
+  return solids;
+}
+
 }  // namespace
 
 MetricMapper::MetricMapper(const ArenaModel& model, const CameraParams& camera,
@@ -27,15 +70,7 @@ MetricMapper::MetricMapper(const ArenaModel& model, const CameraParams& camera,
     : options_(options),
       grid_(arena_grid(model, options), OccupancyParams{}, options.memory_budget_bytes) {
   options_.insert.max_range_m = camera.max_range_m;
-  truth_ = voxelise_truth(build_arena_mesh(model), grid_.spec(), [&](const Eigen::Vector3d& p) {
-    for (const ArenaSolid& solid : model.solids) {
-      if (solid_contains(solid, p)) return true;
-    }
-    for (const VictimTruth& victim : model.victims) {
-      if (figure_contains(victim.figure, p)) return true;
-    }
-    return false;
-  });
+  truth_ = voxelise_truth(build_arena_mesh(model), grid_.spec(), truth_solids(model));
 }
 
 void MetricMapper::insert(const CameraFrame& frame, const CameraIntrinsics& intrinsics,

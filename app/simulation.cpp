@@ -68,13 +68,9 @@ void Simulation::set_frame_callback(std::function<void(const CameraFrame&)> call
 
 void Simulation::control(std::int64_t) {
   const Transform T = robot_->T_world_body();
-  const double pose_values[7] = {T.translation().x(),
-                                 T.translation().y(),
-                                 T.translation().z(),
-                                 Eigen::Quaterniond(T.linear()).w(),
-                                 Eigen::Quaterniond(T.linear()).x(),
-                                 Eigen::Quaterniond(T.linear()).y(),
-                                 Eigen::Quaterniond(T.linear()).z()};
+  const Eigen::Quaterniond q(T.linear());
+  const double pose_values[7] = {
+      T.translation().x(), T.translation().y(), T.translation().z(), q.w(), q.x(), q.y(), q.z()};
   pose_hash_ = fnv1a(pose_hash_, pose_values, sizeof pose_values);
   if (override_) {
     robot_->command(*override_);
@@ -87,7 +83,6 @@ void Simulation::control(std::int64_t) {
 void Simulation::capture(std::int64_t) {
   camera_->capture(*renderer_, robot_->T_world_body(), loop_.sim_time_s(), options_.camera_mode,
                    frame_);
-  ++frames_;
   if (on_frame_) on_frame_(frame_);
 }
 

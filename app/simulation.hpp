@@ -69,7 +69,7 @@ class Simulation {
   const RouteFollower& follower() const { return *follower_; }
   const RgbdCamera& camera() const { return *camera_; }
   OffscreenRenderer* renderer() { return renderer_.get(); }
-  std::int64_t frames() const { return frames_; }
+  std::int64_t frames() const { return camera_->frames_captured(); }
   double distance_m() const { return distance_m_; }
   // FNV-1a hash of the true chassis pose at every controller tick so far.
   std::uint64_t pose_hash() const { return pose_hash_; }
@@ -96,7 +96,6 @@ class Simulation {
   std::optional<Twist> override_;
   bool stop_requested_ = false;
   CameraFrame frame_;
-  std::int64_t frames_ = 0;
   double distance_m_ = 0.0;
   Eigen::Vector3d last_position_m_;
   std::uint64_t pose_hash_ = 0xCBF29CE484222325ull;  // FNV-1a offset basis (engine/hash.hpp)

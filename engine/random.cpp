@@ -1,6 +1,9 @@
 #include "engine/random.hpp"
 
 #include <cmath>
+#include <cstring>
+
+#include "engine/hash.hpp"
 
 namespace rescue {
 
@@ -61,8 +64,8 @@ Rng Rng::split() {
 }
 
 std::uint64_t derive_seed(std::uint64_t seed, const char* stream) {
-  std::uint64_t h = 0xCBF29CE484222325ull ^ seed;  // FNV-1a over the name, keyed by the seed
-  for (const char* c = stream; *c; ++c) h = (h ^ std::uint8_t(*c)) * 0x100000001B3ull;
+  // FNV-1a over the name, keyed by the seed.
+  std::uint64_t h = fnv1a(kFnvOffset ^ seed, stream, std::strlen(stream));
   return splitmix64(h);
 }
 

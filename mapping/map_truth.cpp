@@ -6,7 +6,7 @@
 namespace rescue {
 
 TruthVoxels voxelise_truth(const Mesh& mesh, const GridSpec& spec,
-                           const std::function<bool(const Eigen::Vector3d&)>& inside_solid) {
+                           const std::vector<TruthSolid>& solids) {
   TruthVoxels truth;
   truth.flags.assign(spec.voxel_count(), 0);
   const double spacing = 0.25 * spec.resolution_m;
@@ -36,13 +36,23 @@ TruthVoxels voxelise_truth(const Mesh& mesh, const GridSpec& spec,
       }
     }
   }
-  for (int z = 0; z < spec.dims.z(); ++z) {
-    for (int y = 0; y < spec.dims.y(); ++y) {
-      for (int x = 0; x < spec.dims.x(); ++x) {
-        const Eigen::Vector3d centre =
-            spec.origin_m + spec.resolution_m * Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5);
-        if (inside_solid(centre)) {
-          truth.flags[(size_t(z) * spec.dims.y() + y) * spec.dims.x() + x] |= TruthVoxels::kSolid;
+  for (const TruthSolid& solid : solids) {
+    // Voxels whose centre can lie in the bounds: centre = origin + res * (k + 0.5).
+    const Eigen::Vector3d lo = (solid.min_m - spec.origin_m) / spec.resolution_m;
+    const Eigen::Vector3d hi = (solid.max_m - spec.origin_m) / spec.resolution_m;
+    Eigen::Vector3i k0, k1;
+    for (int a = 0; a < 3; ++a) {
+      k0[a] = std::max(0, int(std::ceil(lo[a] - 0.5)));
+      k1[a] = std::min(spec.dims[a] - 1, int(std::floor(hi[a] - 0.5)));
+    }
+    for (int z = k0.z(); z <= k1.z(); ++z) {
+      for (int y = k0.y(); y <= k1.y(); ++y) {
+        for (int x = k0.x(); x <= k1.x(); ++x) {
+          const Eigen::Vector3d centre =
+              spec.origin_m + spec.resolution_m * Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5);
+          if (solid.contains(centre)) {
+            truth.flags[(size_t(z) * spec.dims.y() + y) * spec.dims.x() + x] |= TruthVoxels::kSolid;
+          }
         }
       }
     }

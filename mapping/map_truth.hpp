@@ -18,10 +18,17 @@ struct TruthVoxels {
   size_t surface_count = 0;
 };
 
+// A true solid for voxelisation: its axis-aligned bounds (world, m) and a containment test.
+struct TruthSolid {
+  Eigen::Vector3d min_m, max_m;
+  std::function<bool(const Eigen::Vector3d&)> contains;
+};
+
 // Marks the voxels the mesh's triangles pass through (sampled at a quarter voxel), and the
-// voxels whose centre `inside_solid` says lies in a solid.
+// voxels whose centre lies inside one of the solids (only centres within each solid's bounds
+// are tested).
 TruthVoxels voxelise_truth(const Mesh& mesh, const GridSpec& spec,
-                           const std::function<bool(const Eigen::Vector3d&)>& inside_solid);
+                           const std::vector<TruthSolid>& solids);
 
 struct MapScore {
   VoxelCounts voxels;

@@ -28,6 +28,7 @@ class RgbdCamera {
   const CameraParams& params() const { return params_; }
   // Optical frame in the chassis frame: mount * (x right, y down, z forward).
   const Transform& T_body_camera() const { return T_body_camera_; }
+  std::int64_t frames_captured() const { return frames_; }
 
   // Renders the view from the chassis pose T_world_body and applies the sensor model.
   void capture(OffscreenRenderer& renderer, const Transform& T_world_body, double time_s,

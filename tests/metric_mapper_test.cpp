@@ -28,8 +28,8 @@ TEST(MetricMap, SmallArenaRouteWithoutNoiseMeetsTheTargets) {
   const nlohmann::json& m = result.report["metric_map"];
   EXPECT_GE(m["occupied_precision"].get<double>(), 0.95);  // issue 3's target
   EXPECT_GE(m["occupied_recall"].get<double>(), 0.90);     // issue 3's target
-  // Issue 3 asks for none; measured 92 (27 floor voxels beside ramps and walls, ramp and
-  // platform voxels whose centre lies within a centimetre of the surface, 8 in victims).
+  // Issue 3 asks for none; measured 98 (floor voxels beside ramps and walls, ramp and
+  // platform voxels whose centre lies within a centimetre of the surface, a few in victims).
   // This bound keeps it from getting worse until that is fixed.
   EXPECT_LE(m["occupied_called_free"].get<size_t>(), 120u);
   EXPECT_GT(m["surface_coverage"].get<double>(), 0.4);

@@ -253,7 +253,7 @@ TEST(OccupancyGrid, SaveLoadRoundTripsAndBadFilesAreRefused) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(OccupancyGrid, FrameCostDoesNotTouchTheWholeGrid) {
+TEST(OccupancyGrid, TheSameFrameDoesTheSameWorkInA64TimesLargerGrid) {
   // The same frame into a small and a 64x larger grid marks the same voxels: per-frame work
   // is bounded by the frame (stamps instead of clearing whole-grid buffers).
   GridSpec small = room_spec(), large = room_spec();
