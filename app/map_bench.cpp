@@ -90,19 +90,28 @@ void run_map_bench(const MapBenchOptions& options) {
   const double res = 0.1;
   const double max_range = robot.camera.max_range_m;
 
-  // Ours with OctoMap's clearing (no free-space cap, no margin, every voxel passed).
+  // Ours with OctoMap's clearing (no free-space cap, no margin, every voxel passed, rays to
+  // voxel centres).
   InsertParams same;
   same.max_range_m = max_range;
   same.free_range_m = 0;
   same.surface_margin_m = 0;
   same.clear_radius_voxels = 1.0;
+  same.trace_to_points = false;
   InsertParams mission_params;  // ours as the mission runs it
   mission_params.max_range_m = max_range;
   // Each contender runs kRepeats times on a fresh map, interleaved, and keeps its fastest run:
   // this machine is shared, and single runs vary by up to 2x.
   constexpr int kRepeats = 3;
-  auto run_ours = [&](const InsertParams& params, std::unique_ptr<OccupancyGrid>& grid) {
-    grid = std::make_unique<OccupancyGrid>(octomap_aligned_spec(arena, res), OccupancyParams{});
+  const GridSpec spec = octomap_aligned_spec(arena, res);
+  // The same frames into a grid the size of the 52 x 15 m arena (same origin, so every point
+  // lands in the same voxel): the cost per frame must not depend on the grid's size.
+  GridSpec large_spec = spec;
+  large_spec.dims.x() = std::max(spec.dims.x(), int(std::ceil(52.4 / res)));
+  large_spec.dims.y() = std::max(spec.dims.y(), int(std::ceil(15.4 / res)));
+  auto run_ours = [&](const InsertParams& params, std::unique_ptr<OccupancyGrid>& grid,
+                      const GridSpec& grid_spec) {
+    grid = std::make_unique<OccupancyGrid>(grid_spec, OccupancyParams{});
     const auto t0 = Clock::now();
     for (const RecordedFrame& f : frames) grid->insert_depth(f.depth, k, f.T_world_camera, params);
     return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -117,12 +126,13 @@ void run_map_bench(const MapBenchOptions& options) {
     }
     return std::chrono::duration<double>(Clock::now() - t0).count();
   };
-  std::unique_ptr<OccupancyGrid> ours_grid, mission_grid;
+  std::unique_ptr<OccupancyGrid> ours_grid, mission_grid, large_grid;
   std::unique_ptr<octomap::OcTree> fast_tree, slow_tree;
-  double ours_s = 1e30, mission_s = 1e30, fast_s = 1e30, slow_s = 0.0;
+  double ours_s = 1e30, mission_s = 1e30, large_s = 1e30, fast_s = 1e30, slow_s = 0.0;
   for (int r = 0; r < kRepeats; ++r) {
-    ours_s = std::min(ours_s, run_ours(same, ours_grid));
-    mission_s = std::min(mission_s, run_ours(mission_params, mission_grid));
+    ours_s = std::min(ours_s, run_ours(same, ours_grid, spec));
+    mission_s = std::min(mission_s, run_ours(mission_params, mission_grid, spec));
+    large_s = std::min(large_s, run_ours(mission_params, large_grid, large_spec));
     fast_s = std::min(fast_s, run_octomap(true, fast_tree));
   }
   // OctoMap's default mode is slow enough that one run's noise does not matter.
@@ -165,11 +175,17 @@ void run_map_bench(const MapBenchOptions& options) {
   const size_t grid_bytes = ours.spec().voxel_count() * 8;
   row("ours, OctoMap's clearing", ours_s, grid_bytes);
   row("ours, mission settings", mission_s, grid_bytes);
+  char large_what[64];
+  std::snprintf(large_what, sizeof large_what, "ours, mission settings, %.0f x %.0f m grid",
+                large_spec.dims.x() * res, large_spec.dims.y() * res);
+  row(large_what, large_s, large_spec.voxel_count() * 8);
   row("OctoMap insertPointCloud, discretize", fast_s, fast.memoryUsage());
   if (options.octomap_default) {
     row("OctoMap insertPointCloud, default", slow_s, slow_tree->memoryUsage());
   }
   std::printf("speed-up over OctoMap discretize: %.1fx (target >= 3x)\n", fast_s / ours_s);
+  std::printf("same frames, large grid / own grid: %+.0f %% per frame (target within 15 %%)\n",
+              100.0 * (large_s / mission_s - 1.0));
   if (options.octomap_default) {
     std::printf("speed-up over OctoMap default:    %.1fx (target >= 30x)\n", slow_s / ours_s);
   }

@@ -36,6 +36,15 @@ TruthVoxels voxelise_truth(const Mesh& mesh, const GridSpec& spec,
       }
     }
   }
+  // A voxel is solid when its centre lies strictly inside the solids' union: the centre and the
+  // six points 1 mm from it along the axes are all inside (a centre on a face or edge, as in
+  // grid-aligned walls, leaves the voxel at most half solid: a surface voxel, not a solid one).
+  constexpr double kProbe = 1e-3;
+  const Eigen::Vector3d probes[7] = {{0, 0, 0},      {kProbe, 0, 0},  {-kProbe, 0, 0},
+                                     {0, kProbe, 0}, {0, -kProbe, 0}, {0, 0, kProbe},
+                                     {0, 0, -kProbe}};
+  constexpr std::uint8_t kAllProbes = 0x7f;
+  std::vector<std::uint8_t> inside(truth.flags.size(), 0);  // probe bits inside some solid
   for (const TruthSolid& solid : solids) {
     // Voxels whose centre can lie in the bounds: centre = origin + res * (k + 0.5).
     const Eigen::Vector3d lo = (solid.min_m - spec.origin_m) / spec.resolution_m;
@@ -50,12 +59,16 @@ TruthVoxels voxelise_truth(const Mesh& mesh, const GridSpec& spec,
         for (int x = k0.x(); x <= k1.x(); ++x) {
           const Eigen::Vector3d centre =
               spec.origin_m + spec.resolution_m * Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5);
-          if (solid.contains(centre)) {
-            truth.flags[(size_t(z) * spec.dims.y() + y) * spec.dims.x() + x] |= TruthVoxels::kSolid;
+          std::uint8_t& bits = inside[(size_t(z) * spec.dims.y() + y) * spec.dims.x() + x];
+          for (int p = 0; p < 7; ++p) {
+            if (solid.contains(centre + probes[p])) bits |= std::uint8_t(1u << p);
           }
         }
       }
     }
+  }
+  for (size_t i = 0; i < inside.size(); ++i) {
+    if (inside[i] == kAllProbes) truth.flags[i] |= TruthVoxels::kSolid;
   }
   return truth;
 }

@@ -13,7 +13,7 @@ namespace rescue {
 
 struct TruthVoxels {
   static constexpr std::uint8_t kSurface = 1;  // a true surface passes through the voxel
-  static constexpr std::uint8_t kSolid = 2;    // the voxel's centre lies inside a solid
+  static constexpr std::uint8_t kSolid = 2;    // the voxel's centre lies strictly inside a solid
   std::vector<std::uint8_t> flags;             // one per voxel of the grid
   size_t surface_count = 0;
 };
@@ -25,8 +25,8 @@ struct TruthSolid {
 };
 
 // Marks the voxels the mesh's triangles pass through (sampled at a quarter voxel), and the
-// voxels whose centre lies inside one of the solids (only centres within each solid's bounds
-// are tested).
+// voxels whose centre lies strictly inside the solids' union (not on a face or edge; only
+// centres within each solid's bounds are tested).
 TruthVoxels voxelise_truth(const Mesh& mesh, const GridSpec& spec,
                            const std::vector<TruthSolid>& solids);
 
@@ -34,7 +34,8 @@ struct MapScore {
   VoxelCounts voxels;
   double occupied_precision = 0;  // occupied voxels that hold a true surface or solid
   double occupied_recall = 0;     // observed true surface voxels called occupied
-  // Voxels whose centre lies inside a true solid (at least about half solid), called free.
+  // Voxels whose centre lies strictly inside a true solid (more than about half solid), called
+  // free.
   size_t occupied_called_free = 0;
   // Voxels a true surface passes through, called free: stricter, since a surface can cut a
   // voxel's corner and leave it mostly air that rays rightly cross.

@@ -9,6 +9,7 @@
 
 #include "engine/atomic_file.hpp"
 #include "engine/hash.hpp"
+#include "mapping/depth_row.hpp"
 
 namespace rescue {
 
@@ -26,6 +27,13 @@ std::string megabytes(size_t bytes) {
   s.precision(1);
   s << std::fixed << double(bytes) / (1024.0 * 1024.0) << " MB";
   return s.str();
+}
+
+// True if the eight codes from `codes` all equal `code` (a loop the compiler vectorises).
+bool same_code(const std::int32_t* codes, std::int32_t code) {
+  int same = 0;
+  for (int i = 0; i < 8; ++i) same += codes[i] == code;
+  return same == 8;
 }
 
 }  // namespace
@@ -118,6 +126,7 @@ void OccupancyGrid::begin_frame() {
   frame_stamp_ += kStampStep;
   endpoints_.clear();
   endpoint_keys_.clear();
+  endpoint_points_.clear();
   free_.clear();
 }
 
@@ -140,19 +149,18 @@ bool OccupancyGrid::mark_endpoint(size_t index) {
 }
 
 void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vector3i& target,
-                               double free_range_m, double margin_m, double clear_radius_voxels,
-                               bool exclude_end_voxel) {
+                               const Eigen::Vector3d& aim, double free_range_m, double margin_m,
+                               double clear_radius_voxels, bool exclude_end_voxel) {
   const double res = spec_.resolution_m;
   const Eigen::Vector3d from = (origin_m - spec_.origin_m) / res;
-  const Eigen::Vector3d centre = target.cast<double>().array() + 0.5;
-  const double length_m = (centre - from).norm() * res;
+  const double length_m = (aim - from).norm() * res;
   double end_m = length_m - margin_m;
   if (free_range_m > 0) end_m = std::min(end_m, free_range_m);
   if (end_m <= 0) return;
-  const Eigen::Vector3d to = from + (centre - from) * (end_m / length_m);
+  const Eigen::Vector3d to = from + (aim - from) * (end_m / length_m);
   const Eigen::Vector3i end_key(int(std::floor(to.x())), int(std::floor(to.y())),
                                 int(std::floor(to.z())));
-  const Eigen::Vector3d dir = (centre - from).normalized();
+  const Eigen::Vector3d dir = (aim - from).normalized();
   const bool test_radius = clear_radius_voxels < 0.8661;
   const double radius_sq = clear_radius_voxels * clear_radius_voxels;
   traverse_voxels(from, to, [&](const Eigen::Vector3i& key) {
@@ -196,8 +204,12 @@ void OccupancyGrid::add_cut_target(const Eigen::Vector3i& key,
 void OccupancyGrid::trace_all(const Eigen::Vector3d& origin_m,
                               const std::vector<Eigen::Vector3i>& cut_targets,
                               const InsertParams& params) {
-  for (const Eigen::Vector3i& key : endpoint_keys_) {
-    trace_free(origin_m, key, params.free_range_m, params.surface_margin_m,
+  for (size_t e = 0; e < endpoint_keys_.size(); ++e) {
+    const Eigen::Vector3i& key = endpoint_keys_[e];
+    const Eigen::Vector3d aim = params.trace_to_points
+                                    ? Eigen::Vector3d(endpoint_points_[e].cast<double>())
+                                    : Eigen::Vector3d(key.cast<double>().array() + 0.5);
+    trace_free(origin_m, key, aim, params.free_range_m, params.surface_margin_m,
                params.clear_radius_voxels, false);
   }
   // A ray beyond the maximum range holds no hit: it clears towards its point's voxel up to
@@ -205,7 +217,8 @@ void OccupancyGrid::trace_all(const Eigen::Vector3d& origin_m,
   const bool capped = params.free_range_m > 0 && params.free_range_m < params.max_range_m;
   const double cut_range = capped ? params.free_range_m : params.max_range_m;
   for (const Eigen::Vector3i& key : cut_targets) {
-    trace_free(origin_m, key, cut_range, 0.0, params.clear_radius_voxels, !capped);
+    trace_free(origin_m, key, key.cast<double>().array() + 0.5, cut_range, 0.0,
+               params.clear_radius_voxels, !capped);
   }
 }
 
@@ -252,7 +265,10 @@ InsertStats OccupancyGrid::insert_points(const std::vector<Eigen::Vector3f>& poi
       ++stats.skipped_outside_grid;
       continue;
     }
-    if (mark_endpoint(index(key))) endpoint_keys_.push_back(key);
+    if (mark_endpoint(index(key))) {
+      endpoint_keys_.push_back(key);
+      endpoint_points_.push_back(((p - spec_.origin_m) / spec_.resolution_m).cast<float>());
+    }
   }
   trace_all(origin_m, cut_targets, params);
   return finish_frame(stats);
@@ -274,61 +290,69 @@ InsertStats OccupancyGrid::insert_depth(const DepthImage& depth, const CameraInt
   const Eigen::Matrix3d R_vox = T_world_camera.linear() * inv_res;
   const Eigen::Vector3f t = ((origin - spec_.origin_m) * inv_res).cast<float>();
   const Eigen::Vector3f A = (R_vox.col(0) / intrinsics.fx).cast<float>();
-  const float max_range_sq = float(params.max_range_m * params.max_range_m);
-  const float inv_fx = float(1.0 / intrinsics.fx);
-  const float fdx = float(spec_.dims.x()), fdy = float(spec_.dims.y());
-  const float fdz = float(spec_.dims.z());
+  RowRays rays;
+  rays.inv_fx = float(1.0 / intrinsics.fx);
+  rays.ax = A.x(), rays.ay = A.y(), rays.az = A.z();
+  rays.tx = t.x(), rays.ty = t.y(), rays.tz = t.z();
+  rays.dims_x = float(spec_.dims.x()), rays.dims_y = float(spec_.dims.y());
+  rays.dims_z = float(spec_.dims.z());
+  rays.stride_y = spec_.dims.x(), rays.stride_z = spec_.dims.x() * spec_.dims.y();
+  rays.max_range_sq = float(params.max_range_m * params.max_range_m);
+  const int width = depth.width;
+  row_codes_.resize(size_t(width));
+  row_changes_.resize(size_t(width));
   std::vector<Eigen::Vector3i> cut_targets;
-  size_t previous_index = std::numeric_limits<size_t>::max();
-  // Per row, first a branch-free pass computes each pixel's voxel index (or a code for
-  // invalid, beyond range and outside the grid); then a second pass de-duplicates and marks.
-  // (2.1 -> 1.7 ms a frame against one branching loop.)
-  constexpr std::int32_t kInvalid = -1, kBeyond = -2, kOutside = -3;
-  row_codes_.resize(size_t(depth.width));
-  const std::int32_t stride_y = spec_.dims.x(), stride_z = spec_.dims.x() * spec_.dims.y();
   for (int v = 0; v < depth.height; ++v) {
     const double ry = (v + 0.5 - intrinsics.cy) / intrinsics.fy;
     const double rx0 = (0.5 - intrinsics.cx) / intrinsics.fx;
     const Eigen::Vector3f B = (R_vox * Eigen::Vector3d(rx0, ry, 1.0)).cast<float>();
-    const float ry_sq_plus_1 = float(ry * ry + 1.0);
-    const float* row = depth.pixels.data() + size_t(v) * depth.width;
-    std::int32_t* codes = row_codes_.data();
-    const float ax = A.x(), ay = A.y(), az = A.z(), bx = B.x(), by = B.y(), bz = B.z();
-    const float tx = t.x(), ty = t.y(), tz = t.z(), frx0 = float(rx0);
-    for (int u = 0; u < depth.width; ++u) {
-      const float z = row[u];
-      const float fu = float(u);
-      const float rx = frx0 + fu * inv_fx;
-      const float range_sq = z * z * (rx * rx + ry_sq_plus_1);
-      const float px = tx + z * (bx + fu * ax);
-      const float py = ty + z * (by + fu * ay);
-      const float pz = tz + z * (bz + fu * az);
-      const bool valid = z > 0.0f && z < 1e30f;  // also false for NaN
-      const bool inside =
-          px >= 0.0f && py >= 0.0f && pz >= 0.0f && px < fdx && py < fdy && pz < fdz;
-      const std::int32_t index = std::int32_t(inside ? px : 0.0f) +
-                                 stride_y * std::int32_t(inside ? py : 0.0f) +
-                                 stride_z * std::int32_t(inside ? pz : 0.0f);
-      codes[u] = !valid ? kInvalid : range_sq > max_range_sq ? kBeyond : inside ? index : kOutside;
+    rays.bx = B.x(), rays.by = B.y(), rays.bz = B.z();
+    rays.rx0 = float(rx0);
+    rays.ry_sq_plus_1 = float(ry * ry + 1.0);
+    const float* row = depth.pixels.data() + size_t(v) * width;
+    // Stage 1a: every pixel's voxel index or skip code, vectorised, with the skip counts.
+    const std::int32_t* codes = row_codes_.data();
+    const RowCounts counts = row_voxel_codes(rays, row, width, row_codes_.data());
+    stats.skipped_invalid += size_t(counts.invalid);
+    stats.skipped_outside_grid += size_t(counts.outside);
+    stats.skipped_beyond_range += size_t(counts.beyond);
+    // Stage 1b: only pixels whose code differs from the pixel before need work (neighbouring
+    // pixels share voxels). Blocks of eight that continue the run are skipped; the others are
+    // compacted without branches (the changes come too irregularly to predict).
+    std::int32_t* changes = row_changes_.data();
+    int n_changes = 0;
+    std::int32_t previous = std::numeric_limits<std::int32_t>::min();  // no code equals it
+    int u = 0;
+    for (; u + 8 <= width; u += 8) {
+      if (same_code(codes + u, previous)) continue;
+      for (int i = u; i < u + 8; ++i) {
+        changes[n_changes] = i;
+        n_changes += codes[i] != previous;
+        previous = codes[i];
+      }
     }
-    for (int u = 0; u < depth.width; ++u) {
-      const std::int32_t code = codes[u];
+    for (; u < width; ++u) {
+      changes[n_changes] = u;
+      n_changes += codes[u] != previous;
+      previous = codes[u];
+    }
+    for (int k = 0; k < n_changes; ++k) {
+      const int pixel = changes[k];
+      const std::int32_t code = codes[pixel];
       if (code >= 0) {
-        if (size_t(code) == previous_index) continue;  // neighbouring pixels share voxels
-        previous_index = size_t(code);
         if (mark_endpoint(size_t(code))) {
-          const std::int32_t x = code % stride_y, y = (code / stride_y) % spec_.dims.y();
-          endpoint_keys_.emplace_back(x, y, code / stride_z);
+          const std::int32_t x = code % rays.stride_y, y = (code / rays.stride_y) % spec_.dims.y();
+          endpoint_keys_.emplace_back(x, y, code / rays.stride_z);
+          const float z = row[pixel], fu = float(pixel);  // the voxel's first point
+          endpoint_points_.emplace_back(rays.tx + z * (rays.bx + fu * rays.ax),
+                                        rays.ty + z * (rays.by + fu * rays.ay),
+                                        rays.tz + z * (rays.bz + fu * rays.az));
         }
-      } else if (code == kInvalid) {
-        ++stats.skipped_invalid;
-      } else if (code == kOutside) {
-        ++stats.skipped_outside_grid;
-      } else {
-        ++stats.skipped_beyond_range;
-        const float z = row[u], fu = float(u);
-        const Eigen::Vector3d far(tx + z * (bx + fu * ax), ty + z * (by + fu * ay),
-                                  tz + z * (bz + fu * az));
+      } else if (code <= kCodeBeyond) {
+        const float z = row[pixel], fu = float(pixel);
+        const Eigen::Vector3d far(rays.tx + z * (rays.bx + fu * rays.ax),
+                                  rays.ty + z * (rays.by + fu * rays.ay),
+                                  rays.tz + z * (rays.bz + fu * rays.az));
         add_cut_target(cut_target_key(far, t.cast<double>(), params.max_range_m * inv_res),
                        cut_targets);
       }

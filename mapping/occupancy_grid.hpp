@@ -61,6 +61,10 @@ struct InsertParams {
   // voxel) leaves a thin slice of air that grazing rays cross; they would carve away a voxel
   // that is mostly solid. sqrt(3)/2 (0.87) or more clears every voxel passed (OctoMap's).
   double clear_radius_voxels = 0.45;
+  // Each endpoint voxel's ray is traced towards the first point seen in it (true) or towards
+  // the voxel's centre (false: OctoMap's discretize mode). A ray to a centre is off the real
+  // ray by up to 0.87 voxels and can cut through the solid just before a sloped surface.
+  bool trace_to_points = true;
 };
 
 enum class VoxelState : std::uint8_t { unknown = 0, free = 1, occupied = 2 };
@@ -136,13 +140,14 @@ class OccupancyGrid {
                                  double max_range_vox) const;
   // Keeps one ray per voxel where rays are cut at the maximum range.
   void add_cut_target(const Eigen::Vector3i& key, std::vector<Eigen::Vector3i>& cut_targets);
-  // Clears the voxels from the origin towards the target voxel's centre, stopping
-  // `free_range_m` from the origin (<= 0: no cap) and `margin_m` short of the centre, clearing
+  // Clears the voxels from the origin towards `aim` (voxel units; a point in or the centre of
+  // the target voxel), stopping `free_range_m` from the origin (<= 0: no cap) and `margin_m`
+  // short of the aim, clearing
   // only voxels whose centre is within clear_radius_voxels of the ray; never clears the
   // target voxel itself, nor, with exclude_end_voxel, the voxel where the ray stops.
   void trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vector3i& target,
-                  double free_range_m, double margin_m, double clear_radius_voxels,
-                  bool exclude_end_voxel);
+                  const Eigen::Vector3d& aim, double free_range_m, double margin_m,
+                  double clear_radius_voxels, bool exclude_end_voxel);
   // Traces this frame's endpoint rays and the rays cut at the maximum range.
   void trace_all(const Eigen::Vector3d& origin_m, const std::vector<Eigen::Vector3i>& cut_targets,
                  const InsertParams& params);
@@ -157,7 +162,8 @@ class OccupancyGrid {
   std::int64_t frames_ = 0;
   std::vector<std::uint32_t> endpoints_, free_;  // this frame's unique voxels (indices)
   std::vector<Eigen::Vector3i> endpoint_keys_;
-  std::vector<std::int32_t> row_codes_;  // insert_depth's per-row scratch
+  std::vector<Eigen::Vector3f> endpoint_points_;       // each endpoint voxel's first point (voxels)
+  std::vector<std::int32_t> row_codes_, row_changes_;  // insert_depth's per-row scratch
 };
 
 // Visits the voxels a segment passes through, from the one holding `from` to the one holding

@@ -28,10 +28,12 @@ TEST(MetricMap, SmallArenaRouteWithoutNoiseMeetsTheTargets) {
   const nlohmann::json& m = result.report["metric_map"];
   EXPECT_GE(m["occupied_precision"].get<double>(), 0.95);  // issue 3's target
   EXPECT_GE(m["occupied_recall"].get<double>(), 0.90);     // issue 3's target
-  // Issue 3 asks for none; measured 98 (floor voxels beside ramps and walls, ramp and
-  // platform voxels whose centre lies within a centimetre of the surface, a few in victims).
-  // This bound keeps it from getting worse until that is fixed.
-  EXPECT_LE(m["occupied_called_free"].get<size_t>(), 120u);
+  // Voxels whose centre lies strictly inside a solid, called free. Issue 3 asks for none;
+  // measured 10 of ~4300 occupied, all mixed voxels whose centre lies within ~1.5 cm of a
+  // surface (the toe and side of an inclined ramp, the limbs of two sitting victims): grazing
+  // rays rightly cross their air part. Rays aimed at voxel centres instead of the points seen
+  // gave 61; the bound catches a return to that.
+  EXPECT_LE(m["occupied_called_free"].get<size_t>(), 15u);
   EXPECT_GT(m["surface_coverage"].get<double>(), 0.4);
   EXPECT_EQ(m["frames"], result.report["frames"]);
   const auto& skipped = m["skipped_points"];

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mapping/depth_row.hpp"
 #include "mapping/occupancy_grid.hpp"
 
 namespace rescue {
@@ -98,6 +99,41 @@ GridSpec room_spec() {
 }
 
 // A camera at (0.05, 0.05, 0.95) looking along +x at a wall whose face is at x = 2.05.
+// The vectorised per-pixel stage (AVX2 where the CPU has it, and the four-lane fallback)
+// against the one-pixel-at-a-time definition: every code and every count identical, on rows of
+// widths that are and are not multiples of the vector width, with every kind of bad depth.
+TEST(RowVoxelCodes, VectorisedVersionsMatchTheReferenceExactly) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), depth(0.0f, 5.0f);
+  const float bad[] = {0.0f, -1.0f, std::nanf(""), INFINITY, -INFINITY, 1e30f, 1e-30f};
+  RowCounts total;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int width = 1 + int(rng() % 700);
+    RowRays r;
+    r.ax = 0.01f * unit(rng), r.ay = 0.01f * unit(rng), r.az = 0.01f * unit(rng);
+    r.bx = 3 * unit(rng), r.by = 3 * unit(rng), r.bz = 3 * unit(rng);
+    r.tx = 30 + 10 * unit(rng), r.ty = 20 + 10 * unit(rng), r.tz = 5 + 3 * unit(rng);
+    r.rx0 = unit(rng), r.inv_fx = 0.002f, r.ry_sq_plus_1 = 1.0f + 0.3f * std::abs(unit(rng));
+    r.max_range_sq = 3.5f * 3.5f;
+    r.dims_x = 60, r.dims_y = 40, r.dims_z = 12, r.stride_y = 60, r.stride_z = 60 * 40;
+    std::vector<float> row(static_cast<size_t>(width));
+    for (float& z : row) z = rng() % 10 == 0 ? bad[rng() % std::size(bad)] : depth(rng);
+    std::vector<std::int32_t> expected(row.size()), got(row.size()), portable(row.size());
+    const RowCounts expected_counts =
+        row_voxel_codes_reference(r, row.data(), width, expected.data());
+    EXPECT_EQ(row_voxel_codes(r, row.data(), width, got.data()), expected_counts);
+    EXPECT_EQ(row_voxel_codes_portable(r, row.data(), width, portable.data()), expected_counts);
+    ASSERT_EQ(got, expected) << "trial " << trial;
+    ASSERT_EQ(portable, expected) << "trial " << trial;
+    total.invalid += expected_counts.invalid, total.outside += expected_counts.outside;
+    total.beyond += expected_counts.beyond;
+  }
+  // The rows exercised every code.
+  EXPECT_GT(total.invalid, 1000);
+  EXPECT_GT(total.outside, 1000);
+  EXPECT_GT(total.beyond, 1000);
+}
+
 TEST(OccupancyGrid, AWallFrameMarksExactlyTheExpectedVoxels) {
   OccupancyGrid grid(room_spec(), OccupancyParams{});
   const CameraIntrinsics k = CameraIntrinsics::from_fov(64, 48, 58, 45);
