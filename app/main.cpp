@@ -1,5 +1,6 @@
 // The `rescue` program: headless missions, frame dumps, benchmarks and arena checks.
 
+#include <cstdlib>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -12,6 +13,7 @@
 #include "engine/yaml_fields.hpp"
 #include "mapping/occupancy_grid.hpp"
 #include "world/arena_file.hpp"
+#include "world/arena_gen.hpp"
 #include "world/arena_model.hpp"
 
 namespace {
@@ -122,6 +124,16 @@ int main(int argc, char** argv) {
   map_bench_cmd->add_flag("--skip-octomap-default", skip_octomap_default,
                           "Leave out OctoMap's slow default mode");
 
+  ArenaGenOptions gen;
+  std::string gen_size = "7.2x6";
+  std::filesystem::path gen_out;
+  CLI::App* gen_cmd = app.add_subcommand(
+      "arena-gen", "Write a random NIST-style arena (the same seed gives the same file)");
+  gen_cmd->add_option("--seed", gen.seed, "Seed")->capture_default_str();
+  gen_cmd->add_option("--size", gen_size, "Size WxH in metres (rounded down to 1.2 m cells)")
+      ->capture_default_str();
+  gen_cmd->add_option("--out", gen_out, "Arena file to write")->required();
+
   std::filesystem::path check_path;
   CLI::App* check_cmd = app.add_subcommand("check", "Validate an arena file and summarise it");
   check_cmd->add_option("arena", check_path, "Arena file")->required();
@@ -150,6 +162,29 @@ int main(int argc, char** argv) {
     if (*map_bench_cmd) {
       map_bench.octomap_default = !skip_octomap_default;
       run_map_bench(map_bench);
+      return 0;
+    }
+    if (*gen_cmd) {
+      const auto x = gen_size.find('x');
+      char* end = nullptr;
+      const double w = std::strtod(gen_size.c_str(), &end);
+      const bool w_ok = x != std::string::npos && end == gen_size.c_str() + x;
+      const double h = w_ok ? std::strtod(gen_size.c_str() + x + 1, &end) : 0.0;
+      if (!w_ok || *end != '\0' || !(w >= 3.6 && w <= 200 && h >= 3.6 && h <= 200)) {
+        log_error("arena-gen: --size: expected WxH in metres, each 3.6 to 200 (got \"" + gen_size +
+                  "\")");
+        return kExitBadInput;
+      }
+      gen.width_m = w, gen.height_m = h;
+      const Arena arena = generate_arena(gen);
+      // Checked as any arena file is before it is written.
+      parse_arena(arena_to_yaml(arena), gen_out.string());
+      save_arena_file(gen_out, arena);
+      const ArenaModel model = compile_arena(arena);
+      std::cout << gen_out.string() << ": arena " << arena.name << ", " << arena.size_m.x() << " x "
+                << arena.size_m.y() << " m, " << arena.elements.size() << " elements, "
+                << model.victims.size() << " victims, route of " << arena.route_m.size()
+                << " waypoints\n";
       return 0;
     }
     if (*check_cmd) {

@@ -4,6 +4,7 @@ include(GoogleTest)
 # One test program per unit, each run by ctest.
 set(RESCUE_TESTS
   arena_file_test
+  arena_gen_test
   fixed_rate_loop_test
   instance_boxes_test
   mission_test

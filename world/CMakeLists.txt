@@ -3,6 +3,7 @@
 add_library(rescue_world
   arena.cpp
   arena_file.cpp
+  arena_gen.cpp
   arena_model.cpp
   victim_figure.cpp
 )
