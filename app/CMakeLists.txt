@@ -8,6 +8,7 @@ add_library(rescue_app
   metric_mapper.cpp
   mission.cpp
   octomap_export.cpp
+  seg_dataset_cmd.cpp
   simulation.cpp
 )
 target_compile_definitions(rescue_app PRIVATE

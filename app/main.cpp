@@ -9,6 +9,7 @@
 #include "app/frame_dump.hpp"
 #include "app/map_bench.hpp"
 #include "app/mission.hpp"
+#include "app/seg_dataset_cmd.hpp"
 #include "engine/log.hpp"
 #include "engine/yaml_fields.hpp"
 #include "mapping/occupancy_grid.hpp"
@@ -134,6 +135,24 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   gen_cmd->add_option("--out", gen_out, "Arena file to write")->required();
 
+  DatasetOptions dataset;
+  dataset.robot_path = assets_dir() / "robots" / "p3at.yaml";
+  CLI::App* dataset_cmd = app.add_subcommand(
+      "dataset", "Drive arenas and write labelled point-cloud blocks for the segmentation network");
+  dataset_cmd->add_option("--arenas", dataset.arenas, "Arena files")->required()->expected(1, -1);
+  dataset_cmd->add_option("--robot", dataset.robot_path, "Robot file")->capture_default_str();
+  dataset_cmd->add_option("--out", dataset.out_dir, "Output folder")->required();
+  dataset_cmd->add_option("--seed", dataset.seed, "Seed (noise, resampling)")
+      ->capture_default_str();
+  dataset_cmd->add_option("--every", dataset.every_n_frames, "Sample every N-th camera frame")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  dataset_cmd
+      ->add_option("--points-per-block", dataset.blocks.points_per_block,
+                   "Points per 1 m x 1 m block")
+      ->check(CLI::Range(16, 65536))
+      ->capture_default_str();
+
   std::filesystem::path check_path;
   CLI::App* check_cmd = app.add_subcommand("check", "Validate an arena file and summarise it");
   check_cmd->add_option("arena", check_path, "Arena file")->required();
@@ -185,6 +204,18 @@ int main(int argc, char** argv) {
                 << arena.size_m.y() << " m, " << arena.elements.size() << " elements, "
                 << model.victims.size() << " victims, route of " << arena.route_m.size()
                 << " waypoints\n";
+      return 0;
+    }
+    if (*dataset_cmd) {
+      const DatasetSummary summary = write_dataset(dataset);
+      std::cout << "wrote " << summary.blocks << " blocks of " << dataset.blocks.points_per_block
+                << " points from " << summary.arenas << " arenas (" << summary.frames << " frames, "
+                << summary.points << " points) to " << dataset.out_dir.string() << "\n";
+      for (int c = 0; c <= kSegClassCount; ++c) {
+        std::cout << "  " << seg_class_name(c) << ": " << summary.points_per_class[c] << " points";
+        if (c < kSegClassCount) std::cout << ", in " << summary.blocks_with_class[c] << " blocks";
+        std::cout << "\n";
+      }
       return 0;
     }
     if (*check_cmd) {

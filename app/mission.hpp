@@ -20,10 +20,9 @@ struct MissionOptions {
   double max_sim_time_s = 0.0;  // 0: the route's own time budget
   bool steer_by_ground_truth = false;
   bool write_files = true;
-  bool metric_map = true;  // build, score and export the occupancy grid
-  bool map_by_ground_truth = false;
-  bool depth_noise = true;  // false: exact depth (overrides the robot file)  // map from the true
-                            // camera pose instead of odometry
+  bool metric_map = true;            // build, score and export the occupancy grid
+  bool map_by_ground_truth = false;  // map from the true camera pose instead of odometry
+  bool depth_noise = true;           // false: exact depth (overrides the robot file)
   MetricMapOptions map;
 };
 

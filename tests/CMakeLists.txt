@@ -14,6 +14,7 @@ set(RESCUE_TESTS
   rgbd_camera_test
   robot_params_test
   robot_physics_test
+  seg_dataset_test
   route_follower_test
 )
 set(RESCUE_TEST_ENV "")
