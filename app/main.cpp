@@ -9,6 +9,7 @@
 #include "app/frame_dump.hpp"
 #include "app/map_bench.hpp"
 #include "app/mission.hpp"
+#include "app/seg_commands.hpp"
 #include "app/seg_dataset_cmd.hpp"
 #include "engine/log.hpp"
 #include "engine/yaml_fields.hpp"
@@ -16,6 +17,12 @@
 #include "world/arena_file.hpp"
 #include "world/arena_gen.hpp"
 #include "world/arena_model.hpp"
+
+// jemalloc's settings (it is linked into this program): keep freed pages instead of returning
+// them to the kernel, which libtorch's large short-lived tensors would otherwise pay for.
+extern "C" {
+const char* malloc_conf = "dirty_decay_ms:-1,muzzy_decay_ms:-1";
+}
 
 namespace {
 
@@ -153,6 +160,50 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(16, 65536))
       ->capture_default_str();
 
+  TrainOptions train;
+  std::string train_config = "slim";
+  std::filesystem::path train_data;
+  CLI::App* train_cmd = app.add_subcommand(
+      "train-seg", "Train the DGCNN segmentation network on block files (rescue dataset)");
+  train_cmd
+      ->add_option("--data", train_data, "Data folder with train/blocks.bin and val/blocks.bin")
+      ->required();
+  train_cmd->add_option("--out", train.out, "Weights file to write (its manifest: FILE.json)")
+      ->required();
+  train_cmd->add_option("--config", train_config, "slim (the mission's) or published")
+      ->check(CLI::IsMember({"slim", "published"}))
+      ->capture_default_str();
+  train_cmd->add_option("--epochs", train.epochs, "Epochs")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_cmd->add_option("--batch", train.batch, "Blocks per step")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_cmd->add_option("--lr", train.learning_rate, "Adam's learning rate")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_cmd->add_option("--seed", train.seed, "Seed")->capture_default_str();
+  train_cmd->add_option("--threads", train.threads, "libtorch threads")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_cmd->add_flag("--resume", train.resume, "Continue from OUT.ckpt");
+
+  EvalSegOptions eval_seg;
+  CLI::App* eval_cmd = app.add_subcommand(
+      "eval-seg", "Score the segmentation network and the geometric baseline on block files");
+  eval_cmd->add_option("--model", eval_seg.model, "Weights file (omit: the baseline only)");
+  eval_cmd->add_option("--data", eval_seg.data, "Block files")->required()->expected(1, -1);
+  eval_cmd->add_option("--threads", eval_seg.threads, "libtorch threads")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
+  int bench_seg_repeats = 3;
+  CLI::App* bench_seg_cmd =
+      app.add_subcommand("bench-seg", "Milliseconds per block of the published and the slim DGCNN");
+  bench_seg_cmd->add_option("--repeats", bench_seg_repeats, "Runs per figure (best kept)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
   std::filesystem::path check_path;
   CLI::App* check_cmd = app.add_subcommand("check", "Validate an arena file and summarise it");
   check_cmd->add_option("arena", check_path, "Arena file")->required();
@@ -218,6 +269,21 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    if (*train_cmd) {
+      train.config = train_config == "slim" ? dgcnn_slim() : dgcnn_published();
+      train.train_path = train_data / "train" / "blocks.bin";
+      train.val_path = train_data / "val" / "blocks.bin";
+      run_train_seg(train);
+      return 0;
+    }
+    if (*eval_cmd) {
+      run_eval_seg(eval_seg);
+      return 0;
+    }
+    if (*bench_seg_cmd) {
+      run_bench_seg(bench_seg_repeats);
+      return 0;
+    }
     if (*check_cmd) {
       const Arena arena = load_arena_file(check_path);
       const ArenaModel model = compile_arena(arena);
@@ -228,6 +294,9 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const ConfigError& e) {
+    log_error(e.what());
+    return kExitBadInput;
+  } catch (const ModelError& e) {  // a missing, damaged or mismatched weights file
     log_error(e.what());
     return kExitBadInput;
   } catch (const GridError& e) {  // a map that does not fit its memory budget, a bad grid file

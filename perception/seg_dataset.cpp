@@ -228,4 +228,42 @@ BlockFile load_block_file(const std::filesystem::path& path) {
   return file;
 }
 
+void SegScores::add(const std::vector<std::uint8_t>& truth,
+                    const std::vector<std::uint8_t>& predicted) {
+  if (truth.size() != predicted.size()) {
+    throw std::invalid_argument("SegScores::add: label counts differ");
+  }
+  for (size_t i = 0; i < truth.size(); ++i) {
+    if (truth[i] >= kSegClassCount) continue;
+    if (predicted[i] >= kSegClassCount) {
+      throw std::invalid_argument("SegScores::add: a prediction is not a class");
+    }
+    ++confusion[truth[i]][predicted[i]];
+    ++points;
+  }
+}
+
+void SegScores::finish() {
+  std::int64_t correct = 0;
+  int present = 0;
+  mean_iou = 0;
+  for (int c = 0; c < kSegClassCount; ++c) {
+    std::int64_t tp = confusion[c][c], fn = 0, fp = 0;
+    for (int o = 0; o < kSegClassCount; ++o) {
+      if (o == c) continue;
+      fn += confusion[c][o];
+      fp += confusion[o][c];
+    }
+    correct += tp;
+    const std::int64_t denominator = tp + fn + fp;
+    iou[c] = denominator ? double(tp) / double(denominator) : 0.0;
+    if (denominator) {
+      mean_iou += iou[c];
+      ++present;
+    }
+  }
+  mean_iou = present ? mean_iou / present : 0.0;
+  overall_accuracy = points ? double(correct) / double(points) : 0.0;
+}
+
 }  // namespace rescue

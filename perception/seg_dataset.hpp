@@ -91,4 +91,14 @@ void save_block_file(const std::filesystem::path& path, const BlockFile& file);
 // damaged or foreign file.
 BlockFile load_block_file(const std::filesystem::path& path);
 
+// Scores of predicted against true labels over points whose true label is a class.
+struct SegScores {
+  std::int64_t confusion[kSegClassCount][kSegClassCount] = {};  // [truth][predicted]
+  std::int64_t points = 0;
+  double iou[kSegClassCount] = {};
+  double mean_iou = 0, overall_accuracy = 0;
+  void add(const std::vector<std::uint8_t>& truth, const std::vector<std::uint8_t>& predicted);
+  void finish();  // computes iou, mean_iou (over classes present in truth or prediction), accuracy
+};
+
 }  // namespace rescue

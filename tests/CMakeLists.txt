@@ -5,6 +5,7 @@ include(GoogleTest)
 set(RESCUE_TESTS
   arena_file_test
   arena_gen_test
+  dgcnn_test
   fixed_rate_loop_test
   instance_boxes_test
   mission_test
