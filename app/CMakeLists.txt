@@ -9,6 +9,7 @@ add_library(rescue_app
   mission.cpp
   octomap_export.cpp
   seg_commands.cpp
+  semantic_mapper.cpp
   seg_dataset_cmd.cpp
   simulation.cpp
 )

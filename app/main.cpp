@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
                    "Rays clear voxels whose centre is within this many voxels of them")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  bool no_semantic = false;
+  mission_cmd->add_flag("--no-semantic", no_semantic, "Leave out the semantic map (DGCNN)");
+  mission_cmd->add_option("--seg-model", mission.semantic.model,
+                          "Segmentation weights (default: assets/models/dgcnn_slim.pt)");
 
   FrameDumpOptions frames;
   frames.arena_path = default_arena;
@@ -182,6 +186,11 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--lr", train.learning_rate, "Adam's learning rate")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  train_cmd
+      ->add_option("--lr-drop-epoch", train.lr_drop_epoch,
+                   "From this epoch on the learning rate is a tenth (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   train_cmd->add_option("--seed", train.seed, "Seed")->capture_default_str();
   train_cmd->add_option("--threads", train.threads, "libtorch threads")
       ->check(CLI::PositiveNumber)
@@ -213,6 +222,7 @@ int main(int argc, char** argv) {
   try {
     if (*mission_cmd) {
       mission.depth_noise = !no_depth_noise;
+      mission.semantic_map = !no_semantic;
       mission.map.memory_budget_bytes = static_cast<size_t>(map_memory_mb * 1024.0 * 1024.0);
       const MissionResult result = run_mission(mission);
       std::cout << mission_summary(result.report);

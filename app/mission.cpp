@@ -109,8 +109,16 @@ MissionResult run_mission(const MissionOptions& options) {
   Simulation sim(arena, robot, sim_options);
   VictimVisibility visibility(sim.model(), 3, 200);
   std::unique_ptr<MetricMapper> mapper;
+  std::unique_ptr<SemanticMapper> semantic;
   if (options.metric_map) {
     mapper = std::make_unique<MetricMapper>(sim.model(), robot.camera, options.map);
+    if (options.semantic_map) {
+      SemanticMapOptions semantic_options = options.semantic;
+      if (semantic_options.model.empty()) {
+        semantic_options.model = assets_dir() / "models" / "dgcnn_slim.pt";
+      }
+      semantic = std::make_unique<SemanticMapper>(semantic_options, mapper->grid().spec());
+    }
   }
   sim.set_frame_callback([&](const CameraFrame& frame) {
     visibility.observe(frame);
@@ -121,6 +129,7 @@ MissionResult run_mission(const MissionOptions& options) {
               ? frame.T_world_camera
               : sim.odometry().T_world_body() * sim.camera().T_body_camera();
       mapper->insert(frame, sim.camera().intrinsics(), T_world_camera);
+      if (semantic) semantic->observe(frame, sim.camera().intrinsics(), T_world_camera);
     }
   });
   const double budget_s =
@@ -162,12 +171,17 @@ MissionResult run_mission(const MissionOptions& options) {
                    {"camera", robot.camera.rate_hz}};
   r["victims_in_view"] = visibility.report();
   if (mapper) r["metric_map"] = mapper->report();
+  if (semantic) {
+    semantic->finish();
+    r["semantic"] = semantic->report(mapper->grid());
+  }
   r["pose_hash"] = hex(sim.pose_hash());
   if (sim.renderer()) r["renderer"] = sim.renderer()->gl_description();
 
   if (options.write_files) {
     result.report_path = options.out_dir / arena.name / "report.json";
     if (mapper) mapper->write_exports(result.report_path.parent_path());
+    if (semantic) semantic->write_exports(mapper->grid(), result.report_path.parent_path());
     write_file_atomic(result.report_path, r.dump(2) + "\n");
   }
   return result;
@@ -196,6 +210,17 @@ std::string mission_summary(const nlohmann::json& r) {
       << ", " << m["occupied_called_free"].get<size_t>()
       << " true voxels called free, surface coverage " << m["surface_coverage"].get<double>()
       << ", " << m["ms_per_frame"].get<double>() << " ms/frame\n";
+  }
+  if (r.contains("semantic")) {
+    const auto& m = r["semantic"];
+    s << "  semantic map (DGCNN " << m["network"].get<std::string>() << "): mean IoU "
+      << m["mean_iou"].get<double>() << ", accuracy " << m["overall_accuracy"].get<double>()
+      << "; IoU";
+    for (const char* c : {"floor", "wall", "inclined_ramp", "flat_ramp"}) {
+      s << " " << c << " " << m["iou"][c].get<double>();
+    }
+    s << "; " << m["segmentations"].get<size_t>() << " blocks, "
+      << m["ms_per_segmentation"].get<double>() << " ms each\n";
   }
   s << "  victims in view of the camera (ground truth): " << r["victims_in_view"]["seen"].get<int>()
     << " of " << r["victims_in_view"]["total"].get<size_t>() << "\n";

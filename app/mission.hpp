@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/metric_mapper.hpp"
+#include "app/semantic_mapper.hpp"
 #include "app/simulation.hpp"
 
 namespace rescue {
@@ -24,6 +25,9 @@ struct MissionOptions {
   bool map_by_ground_truth = false;  // map from the true camera pose instead of odometry
   bool depth_noise = true;           // false: exact depth (overrides the robot file)
   MetricMapOptions map;
+  // The semantic map (needs the metric map): the DGCNN's labels fused into occupied voxels.
+  bool semantic_map = true;
+  SemanticMapOptions semantic;  // semantic.model empty: the shipped assets/models/dgcnn_slim.pt
 };
 
 struct MissionResult {

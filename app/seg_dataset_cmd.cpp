@@ -11,7 +11,8 @@ namespace rescue {
 
 LabelledCloud record_labelled_cloud(const std::filesystem::path& arena_path,
                                     const std::filesystem::path& robot_path,
-                                    const DatasetOptions& options, size_t* frames_used) {
+                                    const DatasetOptions& options, size_t* frames_used,
+                                    bool* route_completed) {
   const Arena arena = load_arena_file(arena_path);
   const RobotParams robot = load_robot_params(robot_path);
   SimulationOptions sim_options;
@@ -40,8 +41,9 @@ LabelledCloud record_labelled_cloud(const std::filesystem::path& arena_path,
       }
     }
   });
-  sim.run(sim.route_time_budget_s());
+  const StopReason stop = sim.run(sim.route_time_budget_s());
   if (frames_used) *frames_used = used;
+  if (route_completed) *route_completed = stop == StopReason::route_completed;
   return cloud;
 }
 
@@ -56,15 +58,22 @@ DatasetSummary write_dataset(const DatasetOptions& options) {
   Rng rng(derive_seed(options.seed, "dataset-blocks"));
   for (const auto& path : options.arenas) {
     size_t frames = 0;
-    const LabelledCloud cloud = record_labelled_cloud(path, options.robot_path, options, &frames);
+    bool completed = false;
+    const LabelledCloud cloud =
+        record_labelled_cloud(path, options.robot_path, options, &frames, &completed);
     BlockSet set = make_blocks(cloud.points(), options.blocks, rng);
     const std::string name = load_arena_file(path).name;
+    if (!completed) {
+      log_warn("dataset: " + path.string() +
+               ": the robot did not reach the route's end; its points up to there are kept");
+    }
     log_info("dataset: " + name + ": " + std::to_string(frames) + " frames, " +
              std::to_string(cloud.points().size()) + " points, " +
              std::to_string(set.blocks.size()) + " blocks");
     per_arena.push_back({{"arena", name},
                          {"file", path.filename().string()},
                          {"frames", frames},
+                         {"route_completed", completed},
                          {"points", cloud.points().size()},
                          {"blocks", set.blocks.size()},
                          {"skipped_columns", set.skipped_columns}});

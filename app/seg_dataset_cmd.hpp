@@ -33,8 +33,11 @@ DatasetSummary write_dataset(const DatasetOptions& options);
 
 // One arena's labelled cloud: the route driven (steering and points by the true pose), with
 // depth noise as the robot file says.
+// frames_used and route_completed, when given, receive the frames sampled and whether the
+// route was driven to its end (a robot stuck on the way still gives labelled points).
 LabelledCloud record_labelled_cloud(const std::filesystem::path& arena_path,
                                     const std::filesystem::path& robot_path,
-                                    const DatasetOptions& options, size_t* frames_used);
+                                    const DatasetOptions& options, size_t* frames_used,
+                                    bool* route_completed = nullptr);
 
 }  // namespace rescue

@@ -39,12 +39,19 @@ void depth_to_world_points(const DepthImage& depth, const CameraIntrinsics& intr
 
 void write_ply(const std::filesystem::path& path, const PointCloud& cloud) {
   const bool labelled = !cloud.labels.empty();
+  const bool coloured = !cloud.rgb.empty();
+  if ((labelled && cloud.labels.size() != cloud.size()) ||
+      (coloured && cloud.rgb.size() != 3 * cloud.size())) {
+    throw std::invalid_argument("write_ply: labels or colours do not match the points");
+  }
   std::string header = "ply\nformat binary_little_endian 1.0\ncomment rescue point cloud\n";
   header += "element vertex " + std::to_string(cloud.size()) + "\n";
   header += "property float x\nproperty float y\nproperty float z\n";
+  if (coloured) header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   if (labelled) header += "property int label\n";
   header += "end_header\n";
-  const size_t record = labelled ? 16 : 12;
+  const size_t colour_at = 12, label_at = coloured ? 15 : 12;
+  const size_t record = label_at + (labelled ? 4 : 0);
   std::vector<std::byte> bytes(header.size() + record * cloud.size());
   std::memcpy(bytes.data(), header.data(), header.size());
   std::byte* p = bytes.data() + header.size();
@@ -52,7 +59,8 @@ void write_ply(const std::filesystem::path& path, const PointCloud& cloud) {
     std::memcpy(p, &cloud.x_m[i], 4);
     std::memcpy(p + 4, &cloud.y_m[i], 4);
     std::memcpy(p + 8, &cloud.z_m[i], 4);
-    if (labelled) std::memcpy(p + 12, &cloud.labels[i], 4);
+    if (coloured) std::memcpy(p + colour_at, &cloud.rgb[3 * i], 3);
+    if (labelled) std::memcpy(p + label_at, &cloud.labels[i], 4);
   }
   write_file_atomic(path, bytes);
 }

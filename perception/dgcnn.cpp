@@ -426,14 +426,18 @@ TrainResult train_segmenter(const TrainOptions& o) {
     result.best_val_mean_iou = best_t.item<double>();
     result.best_epoch = int(best_epoch_t.item<int64_t>());
   }
-  Rng rng(derive_seed(o.seed, "train-seg"));
-  for (int skip = 1; skip < first_epoch; ++skip) {  // the same batches as an unbroken run
-    for (size_t i = train.blocks.size(); i > 1; --i) (void)rng.uniform();
-  }
   const auto t_start = std::chrono::steady_clock::now();
   net->train();
   for (int epoch = first_epoch; epoch <= o.epochs; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
+    // Each epoch's batches come from its own stream, so a resumed run draws what an unbroken
+    // one would; the learning rate follows the epoch the same way.
+    Rng rng(derive_seed(o.seed, "train-seg") + std::uint64_t(epoch));
+    const double lr =
+        o.lr_drop_epoch > 0 && epoch >= o.lr_drop_epoch ? 0.1 * o.learning_rate : o.learning_rate;
+    for (auto& group : optimizer.param_groups()) {
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    }
     std::vector<size_t> order(train.blocks.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     for (size_t i = order.size(); i > 1; --i)
@@ -505,6 +509,7 @@ TrainResult train_segmenter(const TrainOptions& o) {
           {"epochs", o.epochs},
           {"batch", o.batch},
           {"learning_rate", o.learning_rate},
+          {"lr_drop_epoch", o.lr_drop_epoch},
           {"val_scores",
            {{"mean_iou", v.mean_iou}, {"overall_accuracy", v.overall_accuracy}, {"iou", iou}}},
           {"weights_bytes", size},

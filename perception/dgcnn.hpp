@@ -95,9 +95,10 @@ struct TrainOptions {
   DgcnnConfig config = dgcnn_slim();
   std::filesystem::path train_path, val_path;  // block files
   std::filesystem::path out;                   // weights; manifest beside it; checkpoint .ckpt
-  int epochs = 30;
+  int epochs = 36;
   int batch = 8;
   double learning_rate = 1e-3;
+  int lr_drop_epoch = 27;  // from this epoch on the learning rate is a tenth (0: never)
   std::uint64_t seed = 1;
   bool resume = false;  // continue from out.ckpt
   int threads = 2;

@@ -16,6 +16,7 @@ set(RESCUE_TESTS
   robot_params_test
   robot_physics_test
   seg_dataset_test
+  semantic_map_test
   route_follower_test
 )
 set(RESCUE_TEST_ENV "")

@@ -17,7 +17,7 @@ expect_exit() {  # expected_status description command...
   [[ $status -eq $expected ]] || fail "$what: exit $status, expected $expected ($(cat "$work/stderr"))"
 }
 
-for cmd in mission frames bench check; do
+for cmd in mission frames bench check arena-gen dataset train-seg eval-seg bench-seg; do
   expect_exit 0 "$cmd --help" "$rescue" "$cmd" --help
   grep -q -- "--" "$work/stdout" || fail "$cmd --help printed no options"
 done
@@ -41,6 +41,21 @@ grep -q "robot.yaml:1: missing required field 'name'" "$work/stderr" || fail "ro
 expect_exit 2 "a metric map over its memory budget" "$rescue" mission --resolution 0.005 --out "$work/out"
 grep -q "over the memory budget of 1024.0 MB" "$work/stderr" || fail "memory budget: $(cat "$work/stderr")"
 [[ ! -e "$work/out" ]] || fail "a refused map wrote output"
+
+expect_exit 2 "a missing segmentation weights file" "$rescue" mission --seg-model "$work/none.pt" --out "$work/out"
+grep -q "none.pt: no such weights file" "$work/stderr" || fail "weights error: $(cat "$work/stderr")"
+[[ ! -e "$work/out" ]] || fail "a mission without its weights wrote output"
+expect_exit 2 "eval-seg with damaged weights" "$rescue" eval-seg --model "$work/robot.yaml" \
+  --data "$work/robot.yaml"
+grep -q "robot.yaml.json: no manifest" "$work/stderr" || fail "manifest error: $(cat "$work/stderr")"
+
+expect_exit 2 "arena-gen with a bad size" "$rescue" arena-gen --size 5by4 --out "$work/gen.yaml"
+grep -q -- "--size: expected WxH" "$work/stderr" || fail "size error: $(cat "$work/stderr")"
+[[ ! -e "$work/gen.yaml" ]] || fail "a refused arena-gen wrote its file"
+expect_exit 0 "arena-gen" "$rescue" arena-gen --seed 5 --size 6x4.8 --out "$work/gen.yaml"
+expect_exit 0 "arena-gen again" "$rescue" arena-gen --seed 5 --size 6x4.8 --out "$work/gen2.yaml"
+cmp -s "$work/gen.yaml" "$work/gen2.yaml" || fail "the same seed wrote different arenas"
+expect_exit 0 "check a generated arena" "$rescue" check "$work/gen.yaml"
 
 expect_exit 0 "check the shipped arenas" "$rescue" check "$assets/arenas/small_6x4.yaml"
 expect_exit 0 "check the large arena" "$rescue" check "$assets/arenas/large_52x15.yaml"

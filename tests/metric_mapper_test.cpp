@@ -14,6 +14,7 @@ MissionOptions small_mapping_mission(bool noise) {
   options.arena_path = test::asset("arenas/small_6x4.yaml");
   options.robot_path = test::asset("robots/p3at.yaml");
   options.write_files = false;
+  options.semantic_map = false;  // the semantic map has its own tests (semantic_map_test)
   options.depth_noise = noise;
   // The true camera pose isolates the mapper from the odometry's drift (about 0.3 m by the
   // route's end, mostly wheel slip where the ramps begin); the default mission maps from
@@ -29,8 +30,8 @@ TEST(MetricMap, SmallArenaRouteWithoutNoiseMeetsTheTargets) {
   EXPECT_GE(m["occupied_precision"].get<double>(), 0.95);  // issue 3's target
   EXPECT_GE(m["occupied_recall"].get<double>(), 0.90);     // issue 3's target
   // Voxels whose centre lies strictly inside a solid, called free. Issue 3 asks for none;
-  // measured 10 of ~4300 occupied, all mixed voxels whose centre lies within ~1.5 cm of a
-  // surface (the toe and side of an inclined ramp, the limbs of two sitting victims): grazing
+  // measured 6 of ~4300 occupied, all mixed voxels whose centre lies within ~1.5 cm of a
+  // surface (the toe and side of an inclined ramp, the limbs of sitting victims): grazing
   // rays rightly cross their air part. Rays aimed at voxel centres instead of the points seen
   // gave 61; the bound catches a return to that.
   EXPECT_LE(m["occupied_called_free"].get<size_t>(), 15u);

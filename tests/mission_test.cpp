@@ -16,6 +16,7 @@ MissionOptions small_mission() {
   options.arena_path = test::asset("arenas/small_6x4.yaml");
   options.robot_path = test::asset("robots/p3at.yaml");
   options.write_files = false;
+  options.semantic_map = false;  // the semantic map has its own tests (semantic_map_test)
   return options;
 }
 

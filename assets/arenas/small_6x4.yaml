@@ -16,7 +16,7 @@ victims:
   - {at: [5.45, 0.45], heading: 90, pose: lying}
   - {at: [3.0, 0.45], heading: 180, pose: sitting}
   - {at: [5.45, 3.3], heading: 0, pose: lying}
-  - {at: [0.45, 3.45], heading: -45, pose: sitting}
+  - {at: [0.35, 3.6], heading: -45, pose: sitting}
 robot: {at: [0.6, 0.6], heading: 90}
 route: [[0.6, 1.8], [1.5, 1.2], [3.0, 1.8], [3.0, 1.2], [3.0, 1.8], [0.6, 1.8], [0.6, 3.0], [1.2, 3.0],
         [3.0, 3.0], [4.2, 2.9], [4.2, 1.9], [4.2, 0.9], [5.2, 1.6]]

@@ -1,0 +1,202 @@
+#include "app/semantic_mapper.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "app/image_files.hpp"
+#include "engine/random.hpp"
+#include "mapping/point_cloud.hpp"
+
+namespace rescue {
+
+Rgb8 seg_class_colour(int seg_class) {
+  switch (seg_class) {
+    case 0:
+      return {40, 80, 230};  // inclined ramp: blue
+    case 1:
+      return {220, 30, 30};  // wall: red
+    case 2:
+      return {240, 120, 200};  // flat ramp: pink
+    case 3:
+      return {240, 210, 40};  // floor (terrain): yellow
+    default:
+      return {128, 128, 128};
+  }
+}
+
+SemanticMapper::SemanticMapper(const SemanticMapOptions& options, const GridSpec& grid)
+    : options_(options), grid_(grid), net_(Segmenter::load(options.model)) {
+  set_torch_threads(options.threads);
+}
+
+void SemanticMapper::observe(const CameraFrame& frame, const CameraIntrinsics& k,
+                             const Transform& T_world_camera) {
+  ++frames_;
+  if (frame.index % std::max(1, options_.every_n_frames) == 0 && !frame.labels.pixels.empty()) {
+    const Eigen::Matrix3f R = T_world_camera.linear().cast<float>();
+    const Eigen::Vector3f t = T_world_camera.translation().cast<float>();
+    const int stride = std::max(1, options_.pixel_stride);
+    for (int v = stride / 2; v < k.height; v += stride) {
+      for (int u = stride / 2; u < k.width; u += stride) {
+        const size_t i = size_t(v) * size_t(k.width) + size_t(u);
+        const float z = frame.depth.pixels[i];
+        if (!(z > 0.0f) || !std::isfinite(z)) continue;
+        const Eigen::Vector3f ray(float((u + 0.5 - k.cx) / k.fx), float((v + 0.5 - k.cy) / k.fy),
+                                  1.0f);
+        const Eigen::Vector3f p = R * (ray * z) + t;
+        std::uint64_t key = 0;
+        for (int a = 0; a < 3; ++a) {
+          const auto c = std::int64_t(std::floor(double(p[a]) / options_.spacing_m)) + (1 << 20);
+          key = (key << 21) | std::uint64_t(std::clamp<std::int64_t>(c, 0, (1 << 21) - 1));
+        }
+        if (!cells_.insert(key).second) continue;
+        const std::pair<int, int> col{int(std::floor(p.x())), int(std::floor(p.y()))};
+        columns_[col].points.push_back(std::uint32_t(points_.size()));
+        points_.push_back({p, seg_label_of(label_class(frame.labels.pixels[i])), kSegIgnore});
+        lo_ = lo_.cwiseMin(p);
+        hi_ = hi_.cwiseMax(p);
+      }
+    }
+  }
+  if (frames_ % std::max(1, options_.keyframe_every) != 0) return;
+  for (auto& [key, column] : columns_) {
+    const size_t n = column.points.size(), added = n - column.segmented_at;
+    if (int(added) >= options_.min_new_points &&
+        double(added) >= options_.min_growth * double(column.segmented_at)) {
+      segment(column, key);
+    }
+  }
+}
+
+void SemanticMapper::finish() {
+  for (auto& [key, column] : columns_) {
+    if (column.points.size() > column.segmented_at) segment(column, key);
+  }
+}
+
+void SemanticMapper::segment(Column& column, const std::pair<int, int>& key) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = net_.config().points;
+  // One block of the network's size: a random sample of the column's points (the density
+  // the network was trained on); the sampled points take the predicted classes.
+  Rng rng(derive_seed(std::uint64_t(key.first * 100003 + key.second), "semantic-block") +
+          column.points.size());
+  std::vector<std::uint32_t> sample = column.points;
+  for (size_t i = sample.size(); i > 1; --i) {
+    std::swap(sample[i - 1], sample[size_t(rng.uniform() * double(i))]);
+  }
+  const size_t real = std::min(sample.size(), size_t(n));
+  const float cx = float(key.first) + 0.5f, cy = float(key.second) + 0.5f;
+  const Eigen::Vector3f extent = (hi_ - lo_).cwiseMax(Eigen::Vector3f::Constant(1e-3f));
+  std::vector<float> features(size_t(n) * kSegFeatures);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3f& p = points_[sample[size_t(i) % real]].xyz;
+    const Eigen::Vector3f q = (p - lo_).cwiseQuotient(extent);
+    const float f[kSegFeatures] = {p.x() - cx, p.y() - cy, p.z(), q.x(), q.y(), q.z()};
+    std::copy_n(f, kSegFeatures, &features[size_t(i) * kSegFeatures]);
+  }
+  const std::vector<std::uint8_t> labels = net_.predict(features);
+  for (size_t i = 0; i < real; ++i) points_[sample[i]].predicted = labels[i];
+  column.segmented_at = column.points.size();
+  ++segmentations_;
+  segment_ms_ +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void SemanticMapper::voxel_labels(const OccupancyGrid& grid, std::vector<std::uint8_t>& predicted,
+                                  std::vector<std::uint8_t>& truth) const {
+  // Votes per voxel, for occupied voxels only.
+  std::unordered_map<size_t, std::array<std::uint32_t, 2 * kSegClassCount>> votes;
+  for (const Point& p : points_) {
+    const Eigen::Vector3i key = grid.key_of(p.xyz.cast<double>());
+    if (!grid.contains(key) || grid.state(key) != VoxelState::occupied) continue;
+    auto& v = votes[grid.index(key)];
+    if (p.predicted < kSegClassCount) ++v[p.predicted];
+    if (p.truth < kSegClassCount) ++v[kSegClassCount + p.truth];
+  }
+  predicted.assign(grid.spec().voxel_count(), kSegIgnore);
+  truth.assign(grid.spec().voxel_count(), kSegIgnore);
+  for (const auto& [index, v] : votes) {
+    auto majority = [&](int offset) {
+      int best = -1;
+      std::uint32_t most = 0;
+      for (int c = 0; c < kSegClassCount; ++c) {
+        if (v[size_t(offset + c)] > most) most = v[size_t(offset + c)], best = c;
+      }
+      return best < 0 ? kSegIgnore : std::uint8_t(best);
+    };
+    predicted[index] = majority(0);
+    truth[index] = majority(kSegClassCount);
+  }
+}
+
+nlohmann::json SemanticMapper::report(const OccupancyGrid& grid) const {
+  std::vector<std::uint8_t> predicted, truth;
+  voxel_labels(grid, predicted, truth);
+  // Voxels with a true class and a prediction; those with a true class but no sampled point
+  // are counted apart.
+  std::vector<std::uint8_t> t, p;
+  size_t unlabelled = 0;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    if (truth[i] >= kSegClassCount) continue;
+    if (predicted[i] >= kSegClassCount) {
+      ++unlabelled;
+      continue;
+    }
+    t.push_back(truth[i]);
+    p.push_back(predicted[i]);
+  }
+  SegScores s;
+  s.add(t, p);
+  s.finish();
+  nlohmann::json iou = nlohmann::json::object(), confusion = nlohmann::json::array();
+  for (int c = 0; c < kSegClassCount; ++c) {
+    iou[seg_class_name(c)] = s.iou[c];
+    confusion.push_back(std::vector<std::int64_t>(s.confusion[c], s.confusion[c] + kSegClassCount));
+  }
+  return {{"model", options_.model.filename().string()},
+          {"network", net_.config().name},
+          {"mean_iou", s.mean_iou},
+          {"overall_accuracy", s.overall_accuracy},
+          {"iou", iou},
+          {"confusion", confusion},
+          {"voxels_scored", s.points},
+          {"voxels_without_prediction", unlabelled},
+          {"points", points_.size()},
+          {"segmentations", segmentations_},
+          {"ms_per_segmentation", segmentations_ ? segment_ms_ / double(segmentations_) : 0.0}};
+}
+
+void SemanticMapper::write_exports(const OccupancyGrid& grid,
+                                   const std::filesystem::path& dir) const {
+  std::vector<std::uint8_t> predicted, truth;
+  voxel_labels(grid, predicted, truth);
+  PointCloud cloud;
+  const Eigen::Vector3i dims = grid.spec().dims;
+  // Top-down: per column, the class of its highest labelled occupied voxel, kScale pixels a
+  // voxel (as the metric map's top-down view).
+  constexpr int kScale = 8;
+  ColorImage top(dims.x() * kScale, dims.y() * kScale);
+  for (auto& px : top.pixels) px = {128, 128, 128};
+  for (int z = 0; z < dims.z(); ++z)
+    for (int y = 0; y < dims.y(); ++y)
+      for (int x = 0; x < dims.x(); ++x) {
+        const Eigen::Vector3i key(x, y, z);
+        const std::uint8_t c = predicted[grid.index(key)];
+        if (c >= kSegClassCount) continue;
+        const Eigen::Vector3d centre = grid.centre_of(key);
+        const Rgb8 colour = seg_class_colour(c);
+        cloud.x_m.push_back(float(centre.x()));
+        cloud.y_m.push_back(float(centre.y()));
+        cloud.z_m.push_back(float(centre.z()));
+        cloud.rgb.insert(cloud.rgb.end(), {colour.r, colour.g, colour.b});
+        cloud.labels.push_back(c);
+        for (int dv = 0; dv < kScale; ++dv)  // row 0 is the largest y
+          for (int du = 0; du < kScale; ++du)
+            top.at(x * kScale + du, (dims.y() - 1 - y) * kScale + dv) = colour;
+      }
+  write_ply(dir / "semantic_map.ply", cloud);
+  write_color_png(dir / "semantic_map_top.png", top);
+}
+
+}  // namespace rescue

@@ -1,0 +1,80 @@
+#pragma once
+// The mission's semantic map: the camera's points accumulated in the map frame, segmented by
+// the DGCNN one 1 m column at a time as new surface comes into view, and fused into the
+// metric map's occupied voxels by majority vote; scored against the simulator's labels.
+
+#include <filesystem>
+#include <map>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mapping/occupancy_grid.hpp"
+#include "perception/dgcnn.hpp"
+#include "robot/rgbd_camera.hpp"
+
+namespace rescue {
+
+struct SemanticMapOptions {
+  std::filesystem::path model;  // weights (the manifest beside them)
+  int every_n_frames = 3;       // camera frames between two whose points are added
+  int pixel_stride = 4;         // every 4th pixel of every 4th row (as the training data)
+  double spacing_m = 0.02;      // one point per 2 cm cell (as the training data)
+  int keyframe_every = 15;      // frames between two segmentation passes
+  // A column is (re)segmented when it has gained this many points and this share since its
+  // last segmentation.
+  int min_new_points = 400;
+  double min_growth = 0.5;
+  int threads = 2;
+};
+
+class SemanticMapper {
+ public:
+  // Loads the network (ModelError before the mission starts if the file is bad).
+  SemanticMapper(const SemanticMapOptions& options, const GridSpec& grid);
+
+  // Adds the frame's points seen from T_world_camera (the estimated pose), with their true
+  // classes from the label image (for scoring only), and segments columns on keyframes.
+  void observe(const CameraFrame& frame, const CameraIntrinsics& intrinsics,
+               const Transform& T_world_camera);
+  // Segments every column with points not segmented yet (at the end of the mission).
+  void finish();
+
+  // The report section `semantic`: voxel labels (majority of their points' predicted classes)
+  // over the metric map's occupied voxels, against the majority of the points' true classes.
+  nlohmann::json report(const OccupancyGrid& grid) const;
+  // Writes semantic_map.ply (occupied voxel centres coloured by class) and semantic_map_top.png.
+  void write_exports(const OccupancyGrid& grid, const std::filesystem::path& dir) const;
+
+ private:
+  struct Point {
+    Eigen::Vector3f xyz;
+    std::uint8_t truth;      // SegClass or kSegIgnore
+    std::uint8_t predicted;  // SegClass, or kSegIgnore before the first segmentation
+  };
+  struct Column {
+    std::vector<std::uint32_t> points;
+    size_t segmented_at = 0;  // point count at the last segmentation
+  };
+  void segment(Column& column, const std::pair<int, int>& key);
+  // Per occupied voxel (grid index): the predicted and the true majority class.
+  void voxel_labels(const OccupancyGrid& grid, std::vector<std::uint8_t>& predicted,
+                    std::vector<std::uint8_t>& truth) const;
+
+  SemanticMapOptions options_;
+  GridSpec grid_;
+  Segmenter net_;
+  std::vector<Point> points_;
+  std::unordered_set<std::uint64_t> cells_;
+  std::map<std::pair<int, int>, Column> columns_;
+  Eigen::Vector3f lo_ = Eigen::Vector3f::Constant(1e30f), hi_ = Eigen::Vector3f::Constant(-1e30f);
+  std::int64_t frames_ = 0;
+  size_t segmentations_ = 0;
+  double segment_ms_ = 0;
+};
+
+// The source study's colours: inclined ramp blue, wall red, flat ramp pink, floor (terrain)
+// yellow.
+Rgb8 seg_class_colour(int seg_class);
+
+}  // namespace rescue
