@@ -9,6 +9,26 @@
 
 namespace rescue {
 
+void add_frame_points(const CameraFrame& frame, const CameraIntrinsics& k,
+                      const Transform& T_world_camera, int stride, LabelledCloud& cloud) {
+  if (frame.labels.pixels.empty()) return;
+  const Eigen::Matrix3f R = T_world_camera.linear().cast<float>();
+  const Eigen::Vector3f t = T_world_camera.translation().cast<float>();
+  stride = std::max(1, stride);
+  for (int v = stride / 2; v < k.height; v += stride) {
+    for (int u = stride / 2; u < k.width; u += stride) {
+      const size_t i = size_t(v) * size_t(k.width) + size_t(u);
+      const float z = frame.depth.pixels[i];
+      if (!(z > 0.0f)) continue;
+      const SemanticClass cls = label_class(frame.labels.pixels[i]);
+      if (cls == SemanticClass::none) continue;
+      const Eigen::Vector3f ray(float((u + 0.5 - k.cx) / k.fx), float((v + 0.5 - k.cy) / k.fy),
+                                1.0f);
+      cloud.add(R * (ray * z) + t, seg_label_of(cls));
+    }
+  }
+}
+
 LabelledCloud record_labelled_cloud(const std::filesystem::path& arena_path,
                                     const std::filesystem::path& robot_path,
                                     const DatasetOptions& options, size_t* frames_used,
@@ -22,24 +42,10 @@ LabelledCloud record_labelled_cloud(const std::filesystem::path& arena_path,
   const CameraIntrinsics& k = sim.camera().intrinsics();
   LabelledCloud cloud(options.spacing_m);
   size_t used = 0;
-  const int stride = std::max(1, options.pixel_stride);
   sim.set_frame_callback([&](const CameraFrame& frame) {
     if (frame.index % std::max(1, options.every_n_frames) != 0) return;
     ++used;
-    const Eigen::Matrix3f R = frame.T_world_camera.linear().cast<float>();
-    const Eigen::Vector3f t = frame.T_world_camera.translation().cast<float>();
-    for (int v = stride / 2; v < k.height; v += stride) {
-      for (int u = stride / 2; u < k.width; u += stride) {
-        const size_t i = size_t(v) * size_t(k.width) + size_t(u);
-        const float z = frame.depth.pixels[i];
-        if (!(z > 0.0f)) continue;
-        const SemanticClass cls = label_class(frame.labels.pixels[i]);
-        if (cls == SemanticClass::none) continue;
-        const Eigen::Vector3f ray(float((u + 0.5 - k.cx) / k.fx), float((v + 0.5 - k.cy) / k.fy),
-                                  1.0f);
-        cloud.add(R * (ray * z) + t, seg_label_of(cls));
-      }
-    }
+    add_frame_points(frame, k, frame.T_world_camera, options.pixel_stride, cloud);
   });
   const StopReason stop = sim.run(sim.route_time_budget_s());
   if (frames_used) *frames_used = used;

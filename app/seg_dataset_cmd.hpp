@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "perception/seg_dataset.hpp"
+#include "robot/rgbd_camera.hpp"
 
 namespace rescue {
 
@@ -33,6 +34,12 @@ DatasetSummary write_dataset(const DatasetOptions& options);
 
 // One arena's labelled cloud: the route driven (steering and points by the true pose), with
 // depth noise as the robot file says.
+// Adds every `stride`-th pixel of every `stride`-th row (from stride / 2) with depth, seen from
+// T_world_camera, to the cloud with its true class from the label image. The data set and the
+// mission's semantic map sample frames alike through this one function.
+void add_frame_points(const CameraFrame& frame, const CameraIntrinsics& intrinsics,
+                      const Transform& T_world_camera, int stride, LabelledCloud& cloud);
+
 // frames_used and route_completed, when given, receive the frames sampled and whether the
 // route was driven to its end (a robot stuck on the way still gives labelled points).
 LabelledCloud record_labelled_cloud(const std::filesystem::path& arena_path,

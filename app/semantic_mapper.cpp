@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "app/image_files.hpp"
+#include "app/seg_dataset_cmd.hpp"
 #include "engine/random.hpp"
 #include "mapping/point_cloud.hpp"
 
@@ -25,38 +26,26 @@ Rgb8 seg_class_colour(int seg_class) {
 }
 
 SemanticMapper::SemanticMapper(const SemanticMapOptions& options, const GridSpec& grid)
-    : options_(options), grid_(grid), net_(Segmenter::load(options.model)) {
+    : options_(options),
+      grid_(grid),
+      net_(Segmenter::load(options.model)),
+      cloud_(options.spacing_m) {
   set_torch_threads(options.threads);
 }
 
 void SemanticMapper::observe(const CameraFrame& frame, const CameraIntrinsics& k,
                              const Transform& T_world_camera) {
   ++frames_;
-  if (frame.index % std::max(1, options_.every_n_frames) == 0 && !frame.labels.pixels.empty()) {
-    const Eigen::Matrix3f R = T_world_camera.linear().cast<float>();
-    const Eigen::Vector3f t = T_world_camera.translation().cast<float>();
-    const int stride = std::max(1, options_.pixel_stride);
-    for (int v = stride / 2; v < k.height; v += stride) {
-      for (int u = stride / 2; u < k.width; u += stride) {
-        const size_t i = size_t(v) * size_t(k.width) + size_t(u);
-        const float z = frame.depth.pixels[i];
-        if (!(z > 0.0f) || !std::isfinite(z)) continue;
-        const Eigen::Vector3f ray(float((u + 0.5 - k.cx) / k.fx), float((v + 0.5 - k.cy) / k.fy),
-                                  1.0f);
-        const Eigen::Vector3f p = R * (ray * z) + t;
-        std::uint64_t key = 0;
-        for (int a = 0; a < 3; ++a) {
-          const auto c = std::int64_t(std::floor(double(p[a]) / options_.spacing_m)) + (1 << 20);
-          key = (key << 21) | std::uint64_t(std::clamp<std::int64_t>(c, 0, (1 << 21) - 1));
-        }
-        if (!cells_.insert(key).second) continue;
-        const std::pair<int, int> col{int(std::floor(p.x())), int(std::floor(p.y()))};
-        columns_[col].points.push_back(std::uint32_t(points_.size()));
-        points_.push_back({p, seg_label_of(label_class(frame.labels.pixels[i])), kSegIgnore});
-        lo_ = lo_.cwiseMin(p);
-        hi_ = hi_.cwiseMax(p);
-      }
+  if (frame.index % std::max(1, options_.every_n_frames) == 0) {
+    const size_t before = cloud_.points().size();
+    add_frame_points(frame, k, T_world_camera, options_.pixel_stride, cloud_);
+    for (size_t i = before; i < cloud_.points().size(); ++i) {
+      const Eigen::Vector3f& p = cloud_.points()[i].xyz;
+      columns_[{int(std::floor(p.x())), int(std::floor(p.y()))}].points.push_back(std::uint32_t(i));
+      lo_ = lo_.cwiseMin(p);
+      hi_ = hi_.cwiseMax(p);
     }
+    predicted_.resize(cloud_.points().size(), kSegIgnore);
   }
   if (frames_ % std::max(1, options_.keyframe_every) != 0) return;
   for (auto& [key, column] : columns_) {
@@ -90,13 +79,13 @@ void SemanticMapper::segment(Column& column, const std::pair<int, int>& key) {
   const Eigen::Vector3f extent = (hi_ - lo_).cwiseMax(Eigen::Vector3f::Constant(1e-3f));
   std::vector<float> features(size_t(n) * kSegFeatures);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3f& p = points_[sample[size_t(i) % real]].xyz;
+    const Eigen::Vector3f& p = cloud_.points()[sample[size_t(i) % real]].xyz;
     const Eigen::Vector3f q = (p - lo_).cwiseQuotient(extent);
     const float f[kSegFeatures] = {p.x() - cx, p.y() - cy, p.z(), q.x(), q.y(), q.z()};
     std::copy_n(f, kSegFeatures, &features[size_t(i) * kSegFeatures]);
   }
   const std::vector<std::uint8_t> labels = net_.predict(features);
-  for (size_t i = 0; i < real; ++i) points_[sample[i]].predicted = labels[i];
+  for (size_t i = 0; i < real; ++i) predicted_[sample[i]] = labels[i];
   column.segmented_at = column.points.size();
   ++segmentations_;
   segment_ms_ +=
@@ -107,12 +96,13 @@ void SemanticMapper::voxel_labels(const OccupancyGrid& grid, std::vector<std::ui
                                   std::vector<std::uint8_t>& truth) const {
   // Votes per voxel, for occupied voxels only.
   std::unordered_map<size_t, std::array<std::uint32_t, 2 * kSegClassCount>> votes;
-  for (const Point& p : points_) {
-    const Eigen::Vector3i key = grid.key_of(p.xyz.cast<double>());
+  const std::vector<LabelledPoint>& points = cloud_.points();
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3i key = grid.key_of(points[i].xyz.cast<double>());
     if (!grid.contains(key) || grid.state(key) != VoxelState::occupied) continue;
     auto& v = votes[grid.index(key)];
-    if (p.predicted < kSegClassCount) ++v[p.predicted];
-    if (p.truth < kSegClassCount) ++v[kSegClassCount + p.truth];
+    if (predicted_[i] < kSegClassCount) ++v[predicted_[i]];
+    if (points[i].label < kSegClassCount) ++v[kSegClassCount + points[i].label];
   }
   predicted.assign(grid.spec().voxel_count(), kSegIgnore);
   truth.assign(grid.spec().voxel_count(), kSegIgnore);
@@ -162,7 +152,7 @@ nlohmann::json SemanticMapper::report(const OccupancyGrid& grid) const {
           {"confusion", confusion},
           {"voxels_scored", s.points},
           {"voxels_without_prediction", unlabelled},
-          {"points", points_.size()},
+          {"points", cloud_.points().size()},
           {"segmentations", segmentations_},
           {"ms_per_segmentation", segmentations_ ? segment_ms_ / double(segmentations_) : 0.0}};
 }

@@ -47,11 +47,6 @@ class SemanticMapper {
   void write_exports(const OccupancyGrid& grid, const std::filesystem::path& dir) const;
 
  private:
-  struct Point {
-    Eigen::Vector3f xyz;
-    std::uint8_t truth;      // SegClass or kSegIgnore
-    std::uint8_t predicted;  // SegClass, or kSegIgnore before the first segmentation
-  };
   struct Column {
     std::vector<std::uint32_t> points;
     size_t segmented_at = 0;  // point count at the last segmentation
@@ -64,8 +59,8 @@ class SemanticMapper {
   SemanticMapOptions options_;
   GridSpec grid_;
   Segmenter net_;
-  std::vector<Point> points_;
-  std::unordered_set<std::uint64_t> cells_;
+  LabelledCloud cloud_;                  // the points with their true classes (scoring only)
+  std::vector<std::uint8_t> predicted_;  // per point: SegClass, kSegIgnore before segmentation
   std::map<std::pair<int, int>, Column> columns_;
   Eigen::Vector3f lo_ = Eigen::Vector3f::Constant(1e30f), hi_ = Eigen::Vector3f::Constant(-1e30f);
   std::int64_t frames_ = 0;
