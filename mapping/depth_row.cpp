@@ -19,9 +19,11 @@ inline std::int32_t pixel_code(const RowRays& r, float z, int u) {
   const bool inside =
       px >= 0.0f && py >= 0.0f && pz >= 0.0f && px < r.dims_x && py < r.dims_y && pz < r.dims_z;
   if (!valid) return kCodeInvalid;
-  if (range_sq > r.max_range_sq) return kCodeBeyond - u;
-  if (!inside) return kCodeOutside;
-  return std::int32_t(px) + r.stride_y * std::int32_t(py) + r.stride_z * std::int32_t(pz);
+  const bool beyond = range_sq > r.max_range_sq;
+  if (!inside) return beyond ? kCodeBeyond - r.voxel_count - u : kCodeOutside;
+  const std::int32_t index =
+      std::int32_t(px) + r.stride_y * std::int32_t(py) + r.stride_z * std::int32_t(pz);
+  return beyond ? kCodeBeyond - index : index;
 }
 
 inline void count(RowCounts& counts, std::int32_t code) {
@@ -67,7 +69,7 @@ __attribute__((always_inline)) inline RowCounts row_codes_vectorised(const RowRa
     const I iy = __builtin_convertvector(inside ? py : zero, I);
     const I iz = __builtin_convertvector(inside ? pz : zero, I);
     const I index = ix + r.stride_y * iy + r.stride_z * iz;
-    const I beyond_code = (kCodeBeyond - u) - lane_i;
+    const I beyond_code = inside ? kCodeBeyond - index : (kCodeBeyond - r.voxel_count - u) - lane_i;
     const I code = valid ? (beyond ? beyond_code : (inside ? index : outside)) : invalid;
     n_invalid += ~valid;
     n_beyond += beyond;

@@ -8,9 +8,14 @@ namespace rescue {
 
 constexpr std::int32_t kCodeInvalid = -1;  // zero, negative, infinite or NaN depth
 constexpr std::int32_t kCodeOutside = -2;  // outside the grid's bounds
-// Farther than the maximum range: kCodeBeyond - u for pixel u, so that no two pixels of a row
-// share the code (each such pixel's ray is traced on its own).
+// Farther than the maximum range: kCodeBeyond - i when the point lies in voxel i of the grid
+// (pixels whose far points share a voxel share the code, as endpoints do), and
+// kCodeBeyond - voxel_count - u for pixel u when it lies outside the grid (each such pixel's
+// ray is traced on its own).
 constexpr std::int32_t kCodeBeyond = -3;
+// The largest voxel count the codes allow for rows up to kMaxRowWidth pixels.
+constexpr std::int32_t kMaxRowWidth = 1 << 16;
+constexpr std::int64_t kMaxCodedVoxels = (std::int64_t(1) << 31) - kMaxRowWidth - 4;
 
 // One image row's rays in voxel units: the point of pixel u at depth z is
 // t + z * (b + u * a); its range squared is z^2 * ((rx0 + u * inv_fx)^2 + ry_sq_plus_1).
@@ -18,7 +23,7 @@ struct RowRays {
   float ax, ay, az, bx, by, bz, tx, ty, tz;
   float rx0, inv_fx, ry_sq_plus_1, max_range_sq;
   float dims_x, dims_y, dims_z;
-  std::int32_t stride_y, stride_z;
+  std::int32_t stride_y, stride_z, voxel_count;
 };
 
 struct RowCounts {

@@ -56,6 +56,13 @@ OccupancyGrid::OccupancyGrid(const GridSpec& spec, const OccupancyParams& params
     throw GridError("occupancy grid: expected a positive resolution and positive dimensions");
   }
   const double voxels = double(spec.dims.x()) * spec.dims.y() * spec.dims.z();
+  if (voxels > double(kMaxCodedVoxels)) {
+    std::ostringstream s;
+    s << "occupancy grid: " << spec.dims.x() << " x " << spec.dims.y() << " x " << spec.dims.z()
+      << " voxels is more than the " << kMaxCodedVoxels
+      << " a grid can index (coarser resolution or a smaller box)";
+    throw GridError(s.str());
+  }
   const double bytes = voxels * kBytesPerVoxel;
   if (bytes > double(memory_budget_bytes)) {
     std::ostringstream s;
@@ -163,6 +170,15 @@ void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vec
   const Eigen::Vector3d dir = (aim - from).normalized();
   const bool test_radius = clear_radius_voxels < 0.8661;
   const double radius_sq = clear_radius_voxels * clear_radius_voxels;
+  const Eigen::Vector3i from_key(int(std::floor(from.x())), int(std::floor(from.y())),
+                                 int(std::floor(from.z())));
+  if (contains(from_key) && contains(end_key)) {
+    // The grid is a box: a segment between two voxels inside it stays inside, so the walk
+    // steps a linear index and needs no bounds test.
+    trace_inside(from, to, from_key, end_key, target, dir, test_radius ? radius_sq : -1.0,
+                 exclude_end_voxel);
+    return;
+  }
   traverse_voxels(from, to, [&](const Eigen::Vector3i& key) {
     if (key == target || (exclude_end_voxel && key == end_key)) return false;
     if (!contains(key)) return true;
@@ -176,6 +192,71 @@ void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vec
     free_.push_back(std::uint32_t(i));
     return true;
   });
+}
+
+void OccupancyGrid::trace_inside(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                                 const Eigen::Vector3i& from_key, const Eigen::Vector3i& end_key,
+                                 const Eigen::Vector3i& target, const Eigen::Vector3d& dir,
+                                 double radius_sq, bool exclude_end_voxel) {
+  // traverse_voxels' walk (same steps and ties), with each axis also bounded by its own
+  // count of boundaries, so rounding can never step past the end voxel's layer.
+  const std::int64_t strides[3] = {1, spec_.dims.x(), std::int64_t(spec_.dims.x()) * spec_.dims.y()};
+  const std::int64_t stop_a = contains(target) ? std::int64_t(index(target)) : -1;
+  const std::int64_t stop_b = exclude_end_voxel ? std::int64_t(index(end_key)) : -1;
+  const Eigen::Vector3d d = to - from;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double t_max[3], t_delta[3], centre[3];
+  std::int64_t step[3];
+  int left[3];
+  for (int a = 0; a < 3; ++a) {
+    left[a] = std::abs(end_key[a] - from_key[a]);
+    centre[a] = from_key[a] + 0.5 - from[a];  // the voxel centre relative to `from`
+    if (d[a] > 0) {
+      step[a] = 1;
+      t_delta[a] = 1.0 / d[a];
+      t_max[a] = (std::floor(from[a]) + 1.0 - from[a]) / d[a];
+    } else if (d[a] < 0) {
+      step[a] = -1;
+      t_delta[a] = -1.0 / d[a];
+      t_max[a] = (from[a] - std::floor(from[a])) / -d[a];
+    } else {
+      step[a] = 0;
+      t_delta[a] = kInf;
+      t_max[a] = kInf;
+    }
+  }
+  std::int64_t i = std::int64_t(index(from_key));
+  int remaining = left[0] + left[1] + left[2];
+  for (;;) {
+    if (i == stop_a || i == stop_b) return;
+    const std::uint32_t stamp = stamps_[size_t(i)];
+    const std::uint32_t flags = (stamp & ~kFlagMask) == frame_stamp_ ? stamp & kFlagMask : 0u;
+    if (!(flags & (kEndpoint | kFree))) {
+      bool clear = true;
+      if (radius_sq >= 0) {
+        const double cx = centre[1] * dir.z() - centre[2] * dir.y();
+        const double cy = centre[2] * dir.x() - centre[0] * dir.z();
+        const double cz = centre[0] * dir.y() - centre[1] * dir.x();
+        clear = cx * cx + cy * cy + cz * cz <= radius_sq;
+      }
+      if (clear) {
+        stamps_[size_t(i)] = frame_stamp_ | flags | kFree;
+        free_.push_back(std::uint32_t(i));
+      }
+    }
+    if (remaining == 0) return;
+    const double t = std::min(t_max[0], std::min(t_max[1], t_max[2]));
+    if (t > 1.0) return;  // rounding: the segment ends in the current voxel
+    for (int a = 0; a < 3; ++a) {
+      if (t_max[a] == t && left[a] > 0) {
+        centre[a] += double(step[a]);
+        i += step[a] * strides[a];
+        t_max[a] += t_delta[a];
+        --left[a];
+        --remaining;
+      }
+    }
+  }
 }
 
 Eigen::Vector3i OccupancyGrid::cut_target_key(const Eigen::Vector3d& far_vox,
@@ -280,6 +361,10 @@ InsertStats OccupancyGrid::insert_depth(const DepthImage& depth, const CameraInt
   if (depth.width != intrinsics.width || depth.height != intrinsics.height) {
     throw std::invalid_argument("insert_depth: image size differs from the intrinsics");
   }
+  if (depth.width > kMaxRowWidth) {
+    throw std::invalid_argument("insert_depth: images wider than " + std::to_string(kMaxRowWidth) +
+                                " pixels are not supported");
+  }
   begin_frame();
   InsertStats stats;
   stats.points = depth.pixels.size();
@@ -297,6 +382,7 @@ InsertStats OccupancyGrid::insert_depth(const DepthImage& depth, const CameraInt
   rays.dims_x = float(spec_.dims.x()), rays.dims_y = float(spec_.dims.y());
   rays.dims_z = float(spec_.dims.z());
   rays.stride_y = spec_.dims.x(), rays.stride_z = spec_.dims.x() * spec_.dims.y();
+  rays.voxel_count = std::int32_t(spec_.voxel_count());
   rays.max_range_sq = float(params.max_range_m * params.max_range_m);
   const int width = depth.width;
   row_codes_.resize(size_t(width));
@@ -348,6 +434,11 @@ InsertStats OccupancyGrid::insert_depth(const DepthImage& depth, const CameraInt
                                         rays.ty + z * (rays.by + fu * rays.ay),
                                         rays.tz + z * (rays.bz + fu * rays.az));
         }
+      } else if (code <= kCodeBeyond && kCodeBeyond - code < rays.voxel_count) {
+        // The far point lies in the grid: its voxel is the target.
+        const std::int32_t far = kCodeBeyond - code;
+        const std::int32_t x = far % rays.stride_y, y = (far / rays.stride_y) % spec_.dims.y();
+        add_cut_target(Eigen::Vector3i(x, y, far / rays.stride_z), cut_targets);
       } else if (code <= kCodeBeyond) {
         const float z = row[pixel], fu = float(pixel);
         const Eigen::Vector3d far(rays.tx + z * (rays.bx + fu * rays.ax),

@@ -148,6 +148,12 @@ class OccupancyGrid {
   void trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vector3i& target,
                   const Eigen::Vector3d& aim, double free_range_m, double margin_m,
                   double clear_radius_voxels, bool exclude_end_voxel);
+  // trace_free's walk for a segment whose both ends lie in the grid (radius_sq < 0: no radius
+  // test).
+  void trace_inside(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                    const Eigen::Vector3i& from_key, const Eigen::Vector3i& end_key,
+                    const Eigen::Vector3i& target, const Eigen::Vector3d& dir, double radius_sq,
+                    bool exclude_end_voxel);
   // Traces this frame's endpoint rays and the rays cut at the maximum range.
   void trace_all(const Eigen::Vector3d& origin_m, const std::vector<Eigen::Vector3i>& cut_targets,
                  const InsertParams& params);

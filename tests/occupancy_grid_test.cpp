@@ -107,6 +107,7 @@ TEST(RowVoxelCodes, VectorisedVersionsMatchTheReferenceExactly) {
   std::uniform_real_distribution<float> unit(-1.0f, 1.0f), depth(0.0f, 5.0f);
   const float bad[] = {0.0f, -1.0f, std::nanf(""), INFINITY, -INFINITY, 1e30f, 1e-30f};
   RowCounts total;
+  int beyond_in = 0, beyond_out = 0;  // far points inside and outside the grid
   for (int trial = 0; trial < 400; ++trial) {
     const int width = 1 + int(rng() % 700);
     RowRays r;
@@ -116,6 +117,7 @@ TEST(RowVoxelCodes, VectorisedVersionsMatchTheReferenceExactly) {
     r.rx0 = unit(rng), r.inv_fx = 0.002f, r.ry_sq_plus_1 = 1.0f + 0.3f * std::abs(unit(rng));
     r.max_range_sq = 3.5f * 3.5f;
     r.dims_x = 60, r.dims_y = 40, r.dims_z = 12, r.stride_y = 60, r.stride_z = 60 * 40;
+    r.voxel_count = 60 * 40 * 12;
     std::vector<float> row(static_cast<size_t>(width));
     for (float& z : row) z = rng() % 10 == 0 ? bad[rng() % std::size(bad)] : depth(rng);
     std::vector<std::int32_t> expected(row.size()), got(row.size()), portable(row.size());
@@ -127,11 +129,16 @@ TEST(RowVoxelCodes, VectorisedVersionsMatchTheReferenceExactly) {
     ASSERT_EQ(portable, expected) << "trial " << trial;
     total.invalid += expected_counts.invalid, total.outside += expected_counts.outside;
     total.beyond += expected_counts.beyond;
+    for (const std::int32_t code : expected) {
+      if (code <= kCodeBeyond) ++(kCodeBeyond - code < r.voxel_count ? beyond_in : beyond_out);
+    }
   }
   // The rows exercised every code.
   EXPECT_GT(total.invalid, 1000);
   EXPECT_GT(total.outside, 1000);
   EXPECT_GT(total.beyond, 1000);
+  EXPECT_GT(beyond_in, 100);
+  EXPECT_GT(beyond_out, 100);
 }
 
 TEST(OccupancyGrid, AWallFrameMarksExactlyTheExpectedVoxels) {
