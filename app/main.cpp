@@ -84,6 +84,11 @@ int main(int argc, char** argv) {
                    "Rays clear voxels whose centre is within this many voxels of them")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  mission_cmd
+      ->add_option("--occupied-clear-radius", mission.map.insert.occupied_clear_radius_voxels,
+                   "The same for voxels the map calls occupied")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   bool no_semantic = false;
   mission_cmd->add_flag("--no-semantic", no_semantic, "Leave out the semantic map (DGCNN)");
   mission_cmd->add_option("--seg-model", mission.semantic.model,

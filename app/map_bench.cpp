@@ -97,6 +97,7 @@ void run_map_bench(const MapBenchOptions& options) {
   same.free_range_m = 0;
   same.surface_margin_m = 0;
   same.clear_radius_voxels = 1.0;
+  same.occupied_clear_radius_voxels = 1.0;
   same.trace_to_points = false;
   InsertParams mission_params;  // ours as the mission runs it
   mission_params.max_range_m = max_range;

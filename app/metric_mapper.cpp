@@ -101,6 +101,9 @@ nlohmann::json MetricMapper::report() const {
       {"frames", frames},
       {"max_range_m", options_.insert.max_range_m},
       {"free_range_m", options_.insert.free_range_m},
+      {"surface_margin_m", options_.insert.surface_margin_m},
+      {"clear_radius_voxels", options_.insert.clear_radius_voxels},
+      {"occupied_clear_radius_voxels", options_.insert.occupied_clear_radius_voxels},
       {"ms_per_frame", frames ? insert_ms_ / double(frames) : 0.0}};
 }
 

@@ -134,6 +134,8 @@ void OccupancyGrid::begin_frame() {
   endpoints_.clear();
   endpoint_keys_.clear();
   endpoint_points_.clear();
+  cut_keys_.clear();
+  cut_points_.clear();
   free_.clear();
 }
 
@@ -157,7 +159,7 @@ bool OccupancyGrid::mark_endpoint(size_t index) {
 
 void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vector3i& target,
                                const Eigen::Vector3d& aim, double free_range_m, double margin_m,
-                               double clear_radius_voxels, bool exclude_end_voxel) {
+                               const ClearRadii& radii, bool exclude_end_voxel) {
   const double res = spec_.resolution_m;
   const Eigen::Vector3d from = (origin_m - spec_.origin_m) / res;
   const double length_m = (aim - from).norm() * res;
@@ -168,15 +170,12 @@ void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vec
   const Eigen::Vector3i end_key(int(std::floor(to.x())), int(std::floor(to.y())),
                                 int(std::floor(to.z())));
   const Eigen::Vector3d dir = (aim - from).normalized();
-  const bool test_radius = clear_radius_voxels < 0.8661;
-  const double radius_sq = clear_radius_voxels * clear_radius_voxels;
   const Eigen::Vector3i from_key(int(std::floor(from.x())), int(std::floor(from.y())),
                                  int(std::floor(from.z())));
   if (contains(from_key) && contains(end_key)) {
     // The grid is a box: a segment between two voxels inside it stays inside, so the walk
     // steps a linear index and needs no bounds test.
-    trace_inside(from, to, from_key, end_key, target, dir, test_radius ? radius_sq : -1.0,
-                 exclude_end_voxel);
+    trace_inside(from, to, from_key, end_key, target, dir, radii, exclude_end_voxel);
     return;
   }
   traverse_voxels(from, to, [&](const Eigen::Vector3i& key) {
@@ -184,9 +183,11 @@ void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vec
     if (!contains(key)) return true;
     const size_t i = index(key);
     if (flags_of(i) & (kEndpoint | kFree)) return true;
-    if (test_radius) {
+    if (radii.test) {
       const Eigen::Vector3d offset = key.cast<double>().array() + 0.5 - from.array();
-      if (offset.cross(dir).squaredNorm() > radius_sq) return true;
+      if (offset.cross(dir).squaredNorm() > radii.limit_sq(log_odds_[i], threshold_lo_)) {
+        return true;
+      }
     }
     mark(i, kFree);
     free_.push_back(std::uint32_t(i));
@@ -197,10 +198,11 @@ void OccupancyGrid::trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vec
 void OccupancyGrid::trace_inside(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                                  const Eigen::Vector3i& from_key, const Eigen::Vector3i& end_key,
                                  const Eigen::Vector3i& target, const Eigen::Vector3d& dir,
-                                 double radius_sq, bool exclude_end_voxel) {
+                                 const ClearRadii& radii, bool exclude_end_voxel) {
   // traverse_voxels' walk (same steps and ties), with each axis also bounded by its own
   // count of boundaries, so rounding can never step past the end voxel's layer.
-  const std::int64_t strides[3] = {1, spec_.dims.x(), std::int64_t(spec_.dims.x()) * spec_.dims.y()};
+  const std::int64_t strides[3] = {1, spec_.dims.x(),
+                                   std::int64_t(spec_.dims.x()) * spec_.dims.y()};
   const std::int64_t stop_a = contains(target) ? std::int64_t(index(target)) : -1;
   const std::int64_t stop_b = exclude_end_voxel ? std::int64_t(index(end_key)) : -1;
   const Eigen::Vector3d d = to - from;
@@ -233,11 +235,11 @@ void OccupancyGrid::trace_inside(const Eigen::Vector3d& from, const Eigen::Vecto
     const std::uint32_t flags = (stamp & ~kFlagMask) == frame_stamp_ ? stamp & kFlagMask : 0u;
     if (!(flags & (kEndpoint | kFree))) {
       bool clear = true;
-      if (radius_sq >= 0) {
+      if (radii.test) {
         const double cx = centre[1] * dir.z() - centre[2] * dir.y();
         const double cy = centre[2] * dir.x() - centre[0] * dir.z();
         const double cz = centre[0] * dir.y() - centre[1] * dir.x();
-        clear = cx * cx + cy * cy + cz * cz <= radius_sq;
+        clear = cx * cx + cy * cy + cz * cz <= radii.limit_sq(log_odds_[size_t(i)], threshold_lo_);
       }
       if (clear) {
         stamps_[size_t(i)] = frame_stamp_ | flags | kFree;
@@ -259,47 +261,44 @@ void OccupancyGrid::trace_inside(const Eigen::Vector3d& from, const Eigen::Vecto
   }
 }
 
-Eigen::Vector3i OccupancyGrid::cut_target_key(const Eigen::Vector3d& far_vox,
-                                              const Eigen::Vector3d& origin_vox,
-                                              double max_range_vox) const {
-  // The far point's voxel when it lies in the grid; else the voxel where the ray is cut,
-  // whose coordinates stay small (a far point may be anywhere, up to 1e30 m).
+void OccupancyGrid::add_cut_target(const Eigen::Vector3d& far_vox,
+                                   const Eigen::Vector3d& origin_vox, double max_range_vox) {
+  // The ray aims at the far point when it lies in the grid, else at the point where it is cut
+  // (a far point may be anywhere, up to 1e30 m). Points in one voxel give one ray (as OctoMap's
+  // discretize mode), aimed at the first of them; points outside the grid are few (it holds the
+  // arena) and kept as they come.
   const Eigen::Vector3d dims = spec_.dims.cast<double>();
   const bool inside = (far_vox.array() >= 0.0).all() && (far_vox.array() < dims.array()).all();
   const Eigen::Vector3d p =
       inside
           ? far_vox
           : origin_vox + (far_vox - origin_vox) * (max_range_vox / (far_vox - origin_vox).norm());
-  return {int(std::floor(p.x())), int(std::floor(p.y())), int(std::floor(p.z()))};
-}
-
-void OccupancyGrid::add_cut_target(const Eigen::Vector3i& key,
-                                   std::vector<Eigen::Vector3i>& cut_targets) {
-  // `key` is the far point's own voxel: points in one voxel give one ray (as OctoMap's
-  // discretize mode). Points outside the grid are few (it holds the arena) and kept as they
-  // come.
+  const Eigen::Vector3i key(int(std::floor(p.x())), int(std::floor(p.y())), int(std::floor(p.z())));
   if (contains(key) && !mark(index(key), kCut)) return;
-  cut_targets.push_back(key);
+  cut_keys_.push_back(key);
+  cut_points_.push_back(p.cast<float>());
 }
 
-void OccupancyGrid::trace_all(const Eigen::Vector3d& origin_m,
-                              const std::vector<Eigen::Vector3i>& cut_targets,
-                              const InsertParams& params) {
+void OccupancyGrid::trace_all(const Eigen::Vector3d& origin_m, const InsertParams& params) {
+  const auto aim = [&](const Eigen::Vector3i& key, const Eigen::Vector3f& point) {
+    return params.trace_to_points ? Eigen::Vector3d(point.cast<double>())
+                                  : Eigen::Vector3d(key.cast<double>().array() + 0.5);
+  };
+  ClearRadii radii;
+  radii.test = std::min(params.clear_radius_voxels, params.occupied_clear_radius_voxels) < 0.8661;
+  radii.free_sq = params.clear_radius_voxels * params.clear_radius_voxels;
+  radii.occupied_sq = params.occupied_clear_radius_voxels * params.occupied_clear_radius_voxels;
   for (size_t e = 0; e < endpoint_keys_.size(); ++e) {
-    const Eigen::Vector3i& key = endpoint_keys_[e];
-    const Eigen::Vector3d aim = params.trace_to_points
-                                    ? Eigen::Vector3d(endpoint_points_[e].cast<double>())
-                                    : Eigen::Vector3d(key.cast<double>().array() + 0.5);
-    trace_free(origin_m, key, aim, params.free_range_m, params.surface_margin_m,
-               params.clear_radius_voxels, false);
+    trace_free(origin_m, endpoint_keys_[e], aim(endpoint_keys_[e], endpoint_points_[e]),
+               params.free_range_m, params.surface_margin_m, radii, false);
   }
-  // A ray beyond the maximum range holds no hit: it clears towards its point's voxel up to
-  // the cut, the voxel holding the cut excluded (as OctoMap does), within the free-range cap.
+  // A ray beyond the maximum range holds no hit: it clears towards its point up to the cut, the
+  // voxel holding the cut excluded (as OctoMap does), within the free-range cap.
   const bool capped = params.free_range_m > 0 && params.free_range_m < params.max_range_m;
   const double cut_range = capped ? params.free_range_m : params.max_range_m;
-  for (const Eigen::Vector3i& key : cut_targets) {
-    trace_free(origin_m, key, key.cast<double>().array() + 0.5, cut_range, 0.0,
-               params.clear_radius_voxels, !capped);
+  for (size_t c = 0; c < cut_keys_.size(); ++c) {
+    trace_free(origin_m, cut_keys_[c], aim(cut_keys_[c], cut_points_[c]), cut_range, 0.0, radii,
+               !capped);
   }
 }
 
@@ -323,7 +322,6 @@ InsertStats OccupancyGrid::insert_points(const std::vector<Eigen::Vector3f>& poi
                                          const InsertParams& params) {
   begin_frame();
   InsertStats stats;
-  std::vector<Eigen::Vector3i> cut_targets;
   for (const Eigen::Vector3f& pf : points_world_m) {
     ++stats.points;
     const Eigen::Vector3d p = pf.cast<double>();
@@ -335,10 +333,8 @@ InsertStats OccupancyGrid::insert_points(const std::vector<Eigen::Vector3f>& poi
     if (range > params.max_range_m) {
       ++stats.skipped_beyond_range;
       const double inv_res = 1.0 / spec_.resolution_m;
-      add_cut_target(
-          cut_target_key((p - spec_.origin_m) * inv_res, (origin_m - spec_.origin_m) * inv_res,
-                         params.max_range_m * inv_res),
-          cut_targets);
+      add_cut_target((p - spec_.origin_m) * inv_res, (origin_m - spec_.origin_m) * inv_res,
+                     params.max_range_m * inv_res);
       continue;
     }
     const Eigen::Vector3i key = key_of(p);
@@ -351,7 +347,7 @@ InsertStats OccupancyGrid::insert_points(const std::vector<Eigen::Vector3f>& poi
       endpoint_points_.push_back(((p - spec_.origin_m) / spec_.resolution_m).cast<float>());
     }
   }
-  trace_all(origin_m, cut_targets, params);
+  trace_all(origin_m, params);
   return finish_frame(stats);
 }
 
@@ -387,7 +383,6 @@ InsertStats OccupancyGrid::insert_depth(const DepthImage& depth, const CameraInt
   const int width = depth.width;
   row_codes_.resize(size_t(width));
   row_changes_.resize(size_t(width));
-  std::vector<Eigen::Vector3i> cut_targets;
   for (int v = 0; v < depth.height; ++v) {
     const double ry = (v + 0.5 - intrinsics.cy) / intrinsics.fy;
     const double rx0 = (0.5 - intrinsics.cx) / intrinsics.fx;
@@ -434,22 +429,16 @@ InsertStats OccupancyGrid::insert_depth(const DepthImage& depth, const CameraInt
                                         rays.ty + z * (rays.by + fu * rays.ay),
                                         rays.tz + z * (rays.bz + fu * rays.az));
         }
-      } else if (code <= kCodeBeyond && kCodeBeyond - code < rays.voxel_count) {
-        // The far point lies in the grid: its voxel is the target.
-        const std::int32_t far = kCodeBeyond - code;
-        const std::int32_t x = far % rays.stride_y, y = (far / rays.stride_y) % spec_.dims.y();
-        add_cut_target(Eigen::Vector3i(x, y, far / rays.stride_z), cut_targets);
       } else if (code <= kCodeBeyond) {
         const float z = row[pixel], fu = float(pixel);
         const Eigen::Vector3d far(rays.tx + z * (rays.bx + fu * rays.ax),
                                   rays.ty + z * (rays.by + fu * rays.ay),
                                   rays.tz + z * (rays.bz + fu * rays.az));
-        add_cut_target(cut_target_key(far, t.cast<double>(), params.max_range_m * inv_res),
-                       cut_targets);
+        add_cut_target(far, t.cast<double>(), params.max_range_m * inv_res);
       }
     }
   }
-  trace_all(origin, cut_targets, params);
+  trace_all(origin, params);
   return finish_frame(stats);
 }
 

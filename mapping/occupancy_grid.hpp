@@ -61,9 +61,17 @@ struct InsertParams {
   // voxel) leaves a thin slice of air that grazing rays cross; they would carve away a voxel
   // that is mostly solid. sqrt(3)/2 (0.87) or more clears every voxel passed (OctoMap's).
   double clear_radius_voxels = 0.45;
+  // The same for a voxel the map calls occupied before the frame. Smaller, a surface seen in a
+  // voxel is not erased by rays through its air part (a ray grazing a ramp's toe, passing
+  // between a sitting victim's legs) while a ray through its core still clears it; but voxels
+  // made occupied by depth noise stay too. Measured on the small arena's route (README, "Metric
+  // map"): 0.2 takes the occupied voxels called free from 5 to 0 with exact depth, and costs
+  // 6 points of precision with the Xtion's noise, so the default leaves it equal to the above.
+  double occupied_clear_radius_voxels = 0.45;
   // Each endpoint voxel's ray is traced towards the first point seen in it (true) or towards
-  // the voxel's centre (false: OctoMap's discretize mode). A ray to a centre is off the real
-  // ray by up to 0.87 voxels and can cut through the solid just before a sloped surface.
+  // the voxel's centre (false: OctoMap's discretize mode), and so is each ray beyond the range.
+  // A ray to a centre is off the real ray by up to 0.87 voxels and can cut through the solid
+  // just before a sloped surface or past a ramp's side.
   bool trace_to_points = true;
 };
 
@@ -135,28 +143,33 @@ class OccupancyGrid {
   bool mark(size_t index, std::uint32_t flag);  // false if the flag was already set
   // Marks the voxel as this frame's endpoint; returns false if it already was.
   bool mark_endpoint(size_t index);
-  // The voxel a ray beyond the maximum range is traced towards (voxel coordinates).
-  Eigen::Vector3i cut_target_key(const Eigen::Vector3d& far_vox, const Eigen::Vector3d& origin_vox,
-                                 double max_range_vox) const;
-  // Keeps one ray per voxel where rays are cut at the maximum range.
-  void add_cut_target(const Eigen::Vector3i& key, std::vector<Eigen::Vector3i>& cut_targets);
+  // Adds the ray of a point beyond the maximum range (voxel coordinates), one per voxel.
+  void add_cut_target(const Eigen::Vector3d& far_vox, const Eigen::Vector3d& origin_vox,
+                      double max_range_vox);
+  // How near a ray must pass to a voxel's centre to clear it (squared, voxels), by the voxel's
+  // state before the frame (InsertParams' clear radii); no test when both clear every voxel.
+  struct ClearRadii {
+    bool test = false;
+    double free_sq = 0, occupied_sq = 0;
+    double limit_sq(float log_odds, float threshold) const {
+      return log_odds >= threshold ? occupied_sq : free_sq;  // unknown (NaN) compares false
+    }
+  };
   // Clears the voxels from the origin towards `aim` (voxel units; a point in or the centre of
   // the target voxel), stopping `free_range_m` from the origin (<= 0: no cap) and `margin_m`
   // short of the aim, clearing
-  // only voxels whose centre is within clear_radius_voxels of the ray; never clears the
+  // only voxels whose centre is within the clear radius of the ray; never clears the
   // target voxel itself, nor, with exclude_end_voxel, the voxel where the ray stops.
   void trace_free(const Eigen::Vector3d& origin_m, const Eigen::Vector3i& target,
                   const Eigen::Vector3d& aim, double free_range_m, double margin_m,
-                  double clear_radius_voxels, bool exclude_end_voxel);
-  // trace_free's walk for a segment whose both ends lie in the grid (radius_sq < 0: no radius
-  // test).
+                  const ClearRadii& radii, bool exclude_end_voxel);
+  // trace_free's walk for a segment whose both ends lie in the grid.
   void trace_inside(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                     const Eigen::Vector3i& from_key, const Eigen::Vector3i& end_key,
-                    const Eigen::Vector3i& target, const Eigen::Vector3d& dir, double radius_sq,
-                    bool exclude_end_voxel);
+                    const Eigen::Vector3i& target, const Eigen::Vector3d& dir,
+                    const ClearRadii& radii, bool exclude_end_voxel);
   // Traces this frame's endpoint rays and the rays cut at the maximum range.
-  void trace_all(const Eigen::Vector3d& origin_m, const std::vector<Eigen::Vector3i>& cut_targets,
-                 const InsertParams& params);
+  void trace_all(const Eigen::Vector3d& origin_m, const InsertParams& params);
   InsertStats finish_frame(InsertStats stats);
 
   GridSpec spec_;
@@ -169,6 +182,8 @@ class OccupancyGrid {
   std::vector<std::uint32_t> endpoints_, free_;  // this frame's unique voxels (indices)
   std::vector<Eigen::Vector3i> endpoint_keys_;
   std::vector<Eigen::Vector3f> endpoint_points_;       // each endpoint voxel's first point (voxels)
+  std::vector<Eigen::Vector3i> cut_keys_;              // this frame's voxels of rays beyond range
+  std::vector<Eigen::Vector3f> cut_points_;            // where each of them aims (voxels)
   std::vector<std::int32_t> row_codes_, row_changes_;  // insert_depth's per-row scratch
 };
 

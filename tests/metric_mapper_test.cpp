@@ -24,17 +24,17 @@ MissionOptions small_mapping_mission(bool noise) {
 }
 
 TEST(MetricMap, SmallArenaRouteWithoutNoiseMeetsTheTargets) {
-  const MissionResult result = run_mission(small_mapping_mission(false));
+  MissionOptions options = small_mapping_mission(false);
+  // With exact depth, a voxel the map calls occupied is cleared only by a ray through its core
+  // (the default, made for noisy depth, clears it like any other: 5 mixed voxels of ~4400 end
+  // free, README "Metric map").
+  options.map.insert.occupied_clear_radius_voxels = 0.2;
+  const MissionResult result = run_mission(options);
   ASSERT_EQ(result.stop_reason, StopReason::route_completed);
   const nlohmann::json& m = result.report["metric_map"];
   EXPECT_GE(m["occupied_precision"].get<double>(), 0.95);  // issue 3's target
   EXPECT_GE(m["occupied_recall"].get<double>(), 0.90);     // issue 3's target
-  // Voxels whose centre lies strictly inside a solid, called free. Issue 3 asks for none;
-  // measured 6 of ~4300 occupied, all mixed voxels whose centre lies within ~1.5 cm of a
-  // surface (the toe and side of an inclined ramp, the limbs of sitting victims): grazing
-  // rays rightly cross their air part. Rays aimed at voxel centres instead of the points seen
-  // gave 61; the bound catches a return to that.
-  EXPECT_LE(m["occupied_called_free"].get<size_t>(), 15u);
+  EXPECT_EQ(m["occupied_called_free"].get<size_t>(), 0u);  // issue 3's target
   EXPECT_GT(m["surface_coverage"].get<double>(), 0.4);
   EXPECT_EQ(m["frames"], result.report["frames"]);
   const auto& skipped = m["skipped_points"];

@@ -107,16 +107,27 @@ VictimFigure build_victim_figure(const VictimPlacement& placement, double ground
   return figure;
 }
 
+namespace {
+
+// The figure's spheres and capsules are drawn as polyhedra of kSegments around (and
+// kSegments / 2 + 1 rings from pole to pole), which lie inside the true shapes: a point counts as
+// inside only within the radius that every facet keeps, so the truth never holds a point a ray
+// of the rendered image passes through.
+constexpr int kSegments = 12;
+const double kInscribed = std::cos(kPi / kSegments) * std::cos(kPi / (2.0 * (kSegments / 2 + 1)));
+
+}  // namespace
+
 bool figure_contains(const VictimFigure& figure, const Eigen::Vector3d& point_m) {
   for (const FigurePart& part : figure.parts) {
     switch (part.kind) {
       case FigurePart::Kind::sphere:
-        if ((point_m - part.a_m).norm() <= part.radius_m) return true;
+        if ((point_m - part.a_m).norm() <= kInscribed * part.radius_m) return true;
         break;
       case FigurePart::Kind::capsule: {
         const Eigen::Vector3d d = part.b_m - part.a_m;
         const double t = std::clamp((point_m - part.a_m).dot(d) / d.squaredNorm(), 0.0, 1.0);
-        if ((point_m - (part.a_m + t * d)).norm() <= part.radius_m) return true;
+        if ((point_m - (part.a_m + t * d)).norm() <= kInscribed * part.radius_m) return true;
         break;
       }
       case FigurePart::Kind::box: {
@@ -134,10 +145,10 @@ void add_figure_mesh(Mesh& mesh, const VictimFigure& figure, std::int32_t label)
   for (const FigurePart& part : figure.parts) {
     switch (part.kind) {
       case FigurePart::Kind::sphere:
-        add_sphere(mesh, part.a_m, part.radius_m, part.color, label);
+        add_sphere(mesh, part.a_m, part.radius_m, part.color, label, kSegments);
         break;
       case FigurePart::Kind::capsule:
-        add_capsule(mesh, part.a_m, part.b_m, part.radius_m, part.color, label);
+        add_capsule(mesh, part.a_m, part.b_m, part.radius_m, part.color, label, kSegments);
         break;
       case FigurePart::Kind::box: {
         Transform T = figure.T_world_figure;

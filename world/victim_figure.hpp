@@ -33,7 +33,8 @@ struct VictimFigure {
 // vary with the index so that neighbouring victims look different.
 VictimFigure build_victim_figure(const VictimPlacement& placement, double ground_z_m, int index);
 
-// True when a point (world frame, m) lies inside one of the figure's parts.
+// True when a point (world frame, m) lies inside one of the figure's parts as drawn (within
+// the facets of its rounded parts).
 bool figure_contains(const VictimFigure& figure, const Eigen::Vector3d& point_m);
 
 // Appends the figure's triangles with the given packed label.
