@@ -7,11 +7,14 @@ add_library(rescue_app
   map_bench.cpp
   metric_mapper.cpp
   mission.cpp
+  navigator.cpp
   octomap_export.cpp
   seg_commands.cpp
   semantic_mapper.cpp
   seg_dataset_cmd.cpp
   simulation.cpp
+  topology_mapper.cpp
+  truth_map.cpp
 )
 target_compile_definitions(rescue_app PRIVATE
   RESCUE_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")

@@ -91,6 +91,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bool no_semantic = false;
   mission_cmd->add_flag("--no-semantic", no_semantic, "Leave out the semantic map (DGCNN)");
+  bool no_navigate = false;
+  mission_cmd->add_flag("--no-navigate", no_navigate,
+                        "Stop after the mapping drive (no topological map or navigation)");
+  bool from_route_end = false;
+  mission_cmd->add_flag("--nav-from-route-end", from_route_end,
+                        "Drive to the goal from where the route ended (default: from the start)");
+  mission_cmd->add_flag("--all-free-edges", mission.topology.graph.keep_all_free_edges,
+                        "Plan over every collision-free edge instead of the spanning tree");
+  mission_cmd
+      ->add_option("--cover-radius", mission.topology.graph.floor_cover_radius_m,
+                   "Every reachable floor cell lies within this of a node (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   mission_cmd->add_option("--seg-model", mission.semantic.model,
                           "Segmentation weights (default: assets/models/dgcnn_slim.pt)");
 
@@ -228,12 +241,16 @@ int main(int argc, char** argv) {
     if (*mission_cmd) {
       mission.depth_noise = !no_depth_noise;
       mission.semantic_map = !no_semantic;
+      mission.navigate = !no_navigate;
+      mission.navigate_from_start = !from_route_end;
       mission.map.memory_budget_bytes = static_cast<size_t>(map_memory_mb * 1024.0 * 1024.0);
       const MissionResult result = run_mission(mission);
       std::cout << mission_summary(result.report);
       if (!result.report_path.empty())
         std::cout << "  report: " << result.report_path.string() << "\n";
-      return result.stop_reason == StopReason::route_completed ? 0 : kExitIncomplete;
+      const bool complete = result.stop_reason == StopReason::route_completed &&
+                            (!result.navigated || result.goal_reached);
+      return complete ? 0 : kExitIncomplete;
     }
     if (*frames_cmd) {
       const int written = dump_frames(frames);

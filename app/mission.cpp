@@ -5,10 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 
+#include "app/truth_map.hpp"
 #include "engine/atomic_file.hpp"
 #include "perception/instance_boxes.hpp"
+#include "perception/seg_dataset.hpp"
 #include "world/arena_file.hpp"
 
 #ifndef RESCUE_SOURCE_ASSETS
@@ -120,8 +123,39 @@ MissionResult run_mission(const MissionOptions& options) {
       semantic = std::make_unique<SemanticMapper>(semantic_options, mapper->grid().spec());
     }
   }
+  // The topological map as it grows during the mapping drive (the study's figure 18).
+  nlohmann::json topology_history = nlohmann::json::array();
+  double next_history_s = options.topology.history_every_s;
+  const bool navigate = options.navigate && semantic;
+  // Where the robot believes it has driven (x, y and the ground's z), at the camera's rate.
+  std::vector<Eigen::Vector3d> track;
+  bool mapping_phase = true;
+  const double chassis_z = robot.chassis.clearance_m + 0.5 * robot.chassis.size_m.z();
+  const auto ground_point = [&] {
+    const Transform T =
+        options.steer_by_ground_truth ? sim.robot().T_world_body() : sim.odometry().T_world_body();
+    return Eigen::Vector3d(T.translation().x(), T.translation().y(),
+                           T.translation().z() - chassis_z);
+  };
   sim.set_frame_callback([&](const CameraFrame& frame) {
     visibility.observe(frame);
+    // The maps are the mapping drive's: the navigation phase restarts the odometry at the start
+    // (the route's drift stays in the map), so its frames would add a second, offset copy.
+    if (!mapping_phase) return;
+    track.push_back(ground_point());
+    if (navigate && options.topology.history_every_s > 0 && frame.time_s >= next_history_s) {
+      next_history_s += options.topology.history_every_s;
+      const TopologyBuild b = build_mission_topology(
+          mapper->grid(), semantic->voxel_classes(mapper->grid()), track, options.topology);
+      nlohmann::json by_class = nlohmann::json::object();
+      for (const TopoNode& n : b.topology.nodes) {
+        by_class[seg_class_name(n.seg_class)] = by_class.value(seg_class_name(n.seg_class), 0) + 1;
+      }
+      topology_history.push_back({{"time_s", frame.time_s},
+                                  {"nodes", b.topology.nodes.size()},
+                                  {"edges", b.topology.edges.size()},
+                                  {"nodes_by_class", by_class}});
+    }
     if (mapper) {
       // The camera pose the robot believes: odometry (with IMU attitude) and the mount.
       const Transform T_world_camera =
@@ -136,6 +170,53 @@ MissionResult run_mission(const MissionOptions& options) {
       options.max_sim_time_s > 0 ? options.max_sim_time_s : sim.route_time_budget_s();
   MissionResult result;
   result.stop_reason = sim.run(budget_s);
+  const double mapping_sim_s = sim.loop().sim_time_s();
+
+  // Planning and navigation to the goal over the maps the drive built.
+  std::optional<TopologyBuild> topology;
+  std::optional<TraversabilityMap> truth_map;
+  nlohmann::json navigation;
+  if (navigate && result.stop_reason == StopReason::route_completed) {
+    semantic->finish();
+    const std::vector<std::uint8_t> classes = semantic->voxel_classes(mapper->grid());
+    mapping_phase = false;
+    if (options.navigate_from_start) sim.return_to_start();
+    const Pose2 start = sim.steering_pose();
+    track.push_back(ground_point());
+    topology = build_mission_topology(mapper->grid(), classes, track, options.topology);
+    // The yardstick: the shortest path the true arena allows, from the true start.
+    truth_map.emplace(
+        true_traversability(sim.model(), topology->map.spec(), options.topology.traversability));
+    const TraversabilityMap& truth = *truth_map;
+    const Pose2 true_start = sim.robot().pose2();
+    const double shortest_m = truth.shortest_path_m({true_start.x_m, true_start.y_m}, arena.goal_m);
+    Navigator navigator(robot.controller, options.navigation, topology->topology, topology->map,
+                        arena.goal_m);
+    sim.set_driver([&](const Pose2& pose, double t_s) { return navigator.update(pose, t_s); },
+                   [&] { return navigator.done(); });
+    const double distance_before = sim.distance_m();
+    const double nav_budget_s =
+        options.navigation.slack_s * 4 +
+        3.0 * std::max(shortest_m, (arena.goal_m - Eigen::Vector2d(start.x_m, start.y_m)).norm()) /
+            robot.controller.speed_mps;
+    const StopReason nav_stop = sim.run(nav_budget_s);
+    const double driven_m = sim.distance_m() - distance_before;
+    const Pose2 end = sim.robot().pose2();
+    navigation = navigator.report();
+    navigation["stop_reason"] = nav_stop == StopReason::driver_done
+                                    ? navigator.end_reason()
+                                    : std::string(stop_reason_name(nav_stop));
+    navigation["path_length_m"] = driven_m;
+    navigation["time_s"] = sim.loop().sim_time_s() - mapping_sim_s;
+    navigation["shortest_true_path_m"] = shortest_m;
+    navigation["path_ratio"] = shortest_m > 0 ? driven_m / shortest_m : 0.0;
+    navigation["final_goal_error_m"] = (Eigen::Vector2d(end.x_m, end.y_m) - arena.goal_m).norm();
+    navigation["graph"] =
+        options.topology.graph.keep_all_free_edges ? "all_free_edges" : "spanning_tree";
+    result.navigated = true;
+    result.goal_reached = navigator.goal_reached();
+    navigation["goal_reached"] = result.goal_reached;
+  }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -175,6 +256,11 @@ MissionResult run_mission(const MissionOptions& options) {
     semantic->finish();
     r["semantic"] = semantic->report(mapper->grid());
   }
+  if (topology) {
+    r["topology"] = topology_report(*topology, sim.model(), *truth_map);
+    r["topology"]["history"] = topology_history;
+    r["navigation"] = navigation;
+  }
   r["pose_hash"] = hex(sim.pose_hash());
   if (sim.renderer()) r["renderer"] = sim.renderer()->gl_description();
 
@@ -182,6 +268,12 @@ MissionResult run_mission(const MissionOptions& options) {
     result.report_path = options.out_dir / arena.name / "report.json";
     if (mapper) mapper->write_exports(result.report_path.parent_path());
     if (semantic) semantic->write_exports(mapper->grid(), result.report_path.parent_path());
+    if (topology && !topology->topology.nodes.empty()) {
+      std::vector<int> path;
+      for (const auto& n : navigation["planned_path"]) path.push_back(n.get<int>());
+      write_topology_exports(result.report_path.parent_path(), *topology, mapper->grid(),
+                             semantic->voxel_classes(mapper->grid()), path);
+    }
     write_file_atomic(result.report_path, r.dump(2) + "\n");
   }
   return result;
@@ -221,6 +313,23 @@ std::string mission_summary(const nlohmann::json& r) {
     }
     s << "; " << m["segmentations"].get<size_t>() << " blocks, "
       << m["ms_per_segmentation"].get<double>() << " ms each\n";
+  }
+  if (r.contains("topology")) {
+    const auto& t = r["topology"];
+    s << "  topology: " << t["nodes"].get<size_t>() << " nodes (";
+    bool first = true;
+    for (const auto& [name, count] : t["nodes_by_class"].items()) {
+      s << (first ? "" : ", ") << name << " " << count.get<int>();
+      first = false;
+    }
+    s << "), " << t["edges"].get<size_t>() << " edges, " << t["edges_crossing_walls"].get<size_t>()
+      << " crossing true walls\n";
+    const auto& n = r["navigation"];
+    s << "  navigation: " << (n["goal_reached"].get<bool>() ? "goal reached" : "goal NOT reached")
+      << " (" << n["stop_reason"].get<std::string>() << "), " << n["path_nodes"].get<size_t>()
+      << " nodes planned, " << n["path_length_m"].get<double>() << " m driven in "
+      << n["time_s"].get<double>() << " s, path ratio " << n["path_ratio"].get<double>()
+      << " (shortest true path " << n["shortest_true_path_m"].get<double>() << " m)\n";
   }
   s << "  victims in view of the camera (ground truth): " << r["victims_in_view"]["seen"].get<int>()
     << " of " << r["victims_in_view"]["total"].get<size_t>() << "\n";

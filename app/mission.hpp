@@ -8,8 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/metric_mapper.hpp"
+#include "app/navigator.hpp"
 #include "app/semantic_mapper.hpp"
 #include "app/simulation.hpp"
+#include "app/topology_mapper.hpp"
 
 namespace rescue {
 
@@ -28,11 +30,21 @@ struct MissionOptions {
   // The semantic map (needs the metric map): the DGCNN's labels fused into occupied voxels.
   bool semantic_map = true;
   SemanticMapOptions semantic;  // semantic.model empty: the shipped assets/models/dgcnn_slim.pt
+  // After the mapping drive (needs the semantic map): the topological map, Dijkstra and the
+  // autonomous drive to the arena's goal.
+  bool navigate = true;
+  // The robot is put back at the arena's start for the drive to the goal (the mapping route
+  // may end near the goal); false: it sets off from where the route ended.
+  bool navigate_from_start = true;
+  TopologyOptions topology;
+  NavigationOptions navigation;
 };
 
 struct MissionResult {
   nlohmann::json report;
-  StopReason stop_reason = StopReason::running;
+  StopReason stop_reason = StopReason::running;  // of the mapping drive
+  bool navigated = false;                        // the navigation phase ran
+  bool goal_reached = false;
   std::filesystem::path report_path;  // empty if nothing was written
 };
 

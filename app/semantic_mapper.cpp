@@ -120,6 +120,12 @@ void SemanticMapper::voxel_labels(const OccupancyGrid& grid, std::vector<std::ui
   }
 }
 
+std::vector<std::uint8_t> SemanticMapper::voxel_classes(const OccupancyGrid& grid) const {
+  std::vector<std::uint8_t> predicted, truth;
+  voxel_labels(grid, predicted, truth);
+  return predicted;
+}
+
 nlohmann::json SemanticMapper::report(const OccupancyGrid& grid) const {
   std::vector<std::uint8_t> predicted, truth;
   voxel_labels(grid, predicted, truth);

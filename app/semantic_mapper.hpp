@@ -43,6 +43,9 @@ class SemanticMapper {
   // The report section `semantic`: voxel labels (majority of their points' predicted classes)
   // over the metric map's occupied voxels, against the majority of the points' true classes.
   nlohmann::json report(const OccupancyGrid& grid) const;
+  // The predicted class per voxel of `grid` (SegClass; kSegIgnore where the voxel is not
+  // occupied or none of its points has been segmented).
+  std::vector<std::uint8_t> voxel_classes(const OccupancyGrid& grid) const;
   // Writes semantic_map.ply (occupied voxel centres coloured by class) and semantic_map_top.png.
   void write_exports(const OccupancyGrid& grid, const std::filesystem::path& dir) const;
 

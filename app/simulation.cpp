@@ -21,6 +21,8 @@ std::string_view stop_reason_name(StopReason reason) {
       return "left_arena";
     case StopReason::no_route:
       return "no_route";
+    case StopReason::driver_done:
+      return "driver_done";
     case StopReason::requested:
       return "requested";
   }
@@ -76,8 +78,29 @@ void Simulation::control(std::int64_t) {
     robot_->command(*override_);
     return;
   }
-  const Pose2 pose = options_.steer_by_ground_truth ? robot_->pose2() : odometry_->pose();
-  robot_->command(follower_->update(pose));
+  const Pose2 pose = steering_pose();
+  robot_->command(drive_ ? drive_(pose, loop_.sim_time_s()) : follower_->update(pose));
+}
+
+void Simulation::return_to_start() {
+  const Arena& arena = model_.arena;
+  const Pose2 start{arena.robot.at_m.x(), arena.robot.at_m.y(),
+                    deg_to_rad(arena.robot.heading_deg)};
+  robot_->place(start, surface_height_m(arena, arena.robot.at_m));
+  odometry_ = std::make_unique<WheelOdometry>(params_.wheels, params_.odometry, robot_->pose2(),
+                                              robot_->T_world_body().translation().z(),
+                                              Rng(derive_seed(options_.seed, "odometry-return")));
+  last_position_m_ = robot_->T_world_body().translation();
+}
+
+Pose2 Simulation::steering_pose() const {
+  return options_.steer_by_ground_truth ? robot_->pose2() : odometry_->pose();
+}
+
+void Simulation::set_driver(std::function<Twist(const Pose2&, double)> drive,
+                            std::function<bool()> done) {
+  drive_ = std::move(drive);
+  drive_done_ = std::move(done);
 }
 
 void Simulation::capture(std::int64_t) {
@@ -110,6 +133,7 @@ StopReason Simulation::check_stop() const {
     return StopReason::left_arena;
   }
   if (robot_->tipped_over()) return StopReason::tipped_over;
+  if (drive_) return drive_done_ && drive_done_() ? StopReason::driver_done : StopReason::running;
   if (!override_ && follower_->done()) return StopReason::route_completed;
   return StopReason::running;
 }
@@ -126,7 +150,7 @@ double Simulation::route_time_budget_s() const {
 }
 
 StopReason Simulation::run(double max_sim_time_s) {
-  if (model_.arena.route_m.empty() && !override_) return StopReason::no_route;
+  if (model_.arena.route_m.empty() && !override_ && !drive_) return StopReason::no_route;
   const auto max_ticks = static_cast<std::int64_t>(std::ceil(max_sim_time_s * loop_.tick_hz()));
   StopReason reason = StopReason::running;
   const std::int64_t end_tick = loop_.tick() + max_ticks;

@@ -36,7 +36,8 @@ enum class StopReason {
   tipped_over,
   left_arena,
   no_route,
-  requested,  // request_stop() was called
+  requested,    // request_stop() was called
+  driver_done,  // the driver set with set_driver() said it is done
 };
 std::string_view stop_reason_name(StopReason reason);
 
@@ -75,6 +76,16 @@ class Simulation {
   std::uint64_t pose_hash() const { return pose_hash_; }
   // Overrides the route follower (tests drive fixed commands with it); nullopt restores it.
   void set_command_override(std::optional<Twist> twist) { override_ = twist; }
+  // Replaces the route follower from the next controller tick: `drive` gets the pose the robot
+  // steers by (odometry, or the truth with steer_by_ground_truth) and the simulated time, and
+  // run() returns StopReason::driver_done once `done` says so.
+  void set_driver(std::function<Twist(const Pose2& pose, double sim_time_s)> drive,
+                  std::function<bool()> done);
+  // Puts the robot back at rest at the arena's start and restarts its odometry there (the map
+  // built so far stays in the same frame, which the odometry's start anchors).
+  void return_to_start();
+  // The pose the robot steers by (see set_driver).
+  Pose2 steering_pose() const;
 
  private:
   void control(std::int64_t tick);
@@ -94,6 +105,8 @@ class Simulation {
   std::unique_ptr<RouteFollower> follower_;
   std::function<void(const CameraFrame&)> on_frame_;
   std::optional<Twist> override_;
+  std::function<Twist(const Pose2&, double)> drive_;
+  std::function<bool()> drive_done_;
   bool stop_requested_ = false;
   CameraFrame frame_;
   double distance_m_ = 0.0;

@@ -159,6 +159,19 @@ Transform PhysicsWorld::body_pose(BodyId body) const {
   return from_bt(impl_->body(body).getWorldTransform());
 }
 
+void PhysicsWorld::place_body(BodyId body, const Transform& T_world_body) {
+  btRigidBody& b = impl_->body(body);
+  b.setWorldTransform(to_bt(T_world_body));
+  if (b.getMotionState()) b.getMotionState()->setWorldTransform(to_bt(T_world_body));
+  b.setInterpolationWorldTransform(to_bt(T_world_body));
+  b.setLinearVelocity(btVector3(0, 0, 0));
+  b.setAngularVelocity(btVector3(0, 0, 0));
+  b.setInterpolationLinearVelocity(btVector3(0, 0, 0));
+  b.setInterpolationAngularVelocity(btVector3(0, 0, 0));
+  b.clearForces();
+  b.activate(true);
+}
+
 Eigen::Vector3d PhysicsWorld::body_linear_velocity_mps(BodyId body) const {
   return from_bt(impl_->body(body).getLinearVelocity());
 }

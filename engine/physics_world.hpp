@@ -56,7 +56,9 @@ class PhysicsWorld {
   // Rate of b relative to a about the hinge axis (rad/s).
   double hinge_rate_rad_s(JointId joint) const;
 
-  Transform body_pose(BodyId body) const;                       // T_world_body
+  Transform body_pose(BodyId body) const;  // T_world_body
+  // Moves a dynamic body to T_world_body at rest (velocities and forces cleared).
+  void place_body(BodyId body, const Transform& T_world_body);
   Eigen::Vector3d body_linear_velocity_mps(BodyId body) const;  // world frame
   Eigen::Vector3d body_angular_velocity_radps(BodyId body) const;
 

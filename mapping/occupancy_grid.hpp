@@ -121,6 +121,10 @@ class OccupancyGrid {
   }
   Eigen::Vector3i key_of(const Eigen::Vector3d& point_m) const;
   Eigen::Vector3d centre_of(const Eigen::Vector3i& key) const;
+  Eigen::Vector3i key_of_index(size_t index) const {
+    const size_t nx = size_t(spec_.dims.x()), ny = size_t(spec_.dims.y());
+    return {int(index % nx), int(index / nx % ny), int(index / (nx * ny))};
+  }
   VoxelState state(size_t index) const;
   VoxelState state(const Eigen::Vector3i& key) const { return state(index(key)); }
   // Log-odds of a voxel; NaN while unknown.

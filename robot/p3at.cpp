@@ -9,35 +9,65 @@ namespace {
 constexpr bool kLeftSide[4] = {true, true, false, false};
 }
 
+namespace {
+
+// The chassis' and the wheels' poses for the robot standing at `start`.
+struct Placement {
+  Transform chassis;
+  std::array<Transform, 4> wheels;
+  std::array<Eigen::Vector3d, 4> pivots_in_chassis;
+};
+
+Placement placement(const RobotParams& params, const Pose2& start, double ground_z_m) {
+  const ChassisParams& c = params.chassis;
+  const WheelParams& w = params.wheels;
+  const double chassis_z = c.clearance_m + 0.5 * c.size_m.z();
+  Placement p;
+  p.chassis = make_transform(Eigen::Vector3d(start.x_m, start.y_m, ground_z_m + chassis_z), 0, 0,
+                             start.yaw_rad);
+  const double xs[4] = {0.5 * w.wheelbase_m, -0.5 * w.wheelbase_m, 0.5 * w.wheelbase_m,
+                        -0.5 * w.wheelbase_m};
+  for (size_t i = 0; i < 4; ++i) {
+    const double y = (kLeftSide[i] ? 0.5 : -0.5) * w.track_m;
+    p.pivots_in_chassis[i] = Eigen::Vector3d(xs[i], y, w.radius_m - chassis_z);
+    p.wheels[i] = p.chassis;
+    p.wheels[i].translation() = p.chassis * p.pivots_in_chassis[i];
+  }
+  return p;
+}
+
+}  // namespace
+
 P3at::P3at(PhysicsWorld& physics, const RobotParams& params, const Pose2& start, double ground_z_m)
     : physics_(physics), params_(params) {
   const ChassisParams& c = params.chassis;
   const WheelParams& w = params.wheels;
-  const double chassis_z = c.clearance_m + 0.5 * c.size_m.z();
-  const Transform T_world_start = make_transform(
-      Eigen::Vector3d(start.x_m, start.y_m, ground_z_m + chassis_z), 0, 0, start.yaw_rad);
+  const Placement p = placement(params, start, ground_z_m);
   Material chassis_material;
   chassis_material.friction = 0.5;
-  chassis_ = physics.add_dynamic_box(T_world_start, 0.5 * c.size_m, c.mass_kg, chassis_material);
+  chassis_ = physics.add_dynamic_box(p.chassis, 0.5 * c.size_m, c.mass_kg, chassis_material);
 
   Material tyre;
   tyre.friction = w.friction;
-  const double xs[4] = {0.5 * w.wheelbase_m, -0.5 * w.wheelbase_m, 0.5 * w.wheelbase_m,
-                        -0.5 * w.wheelbase_m};
-  for (int i = 0; i < 4; ++i) {
-    const double y = (kLeftSide[i] ? 0.5 : -0.5) * w.track_m;
-    const Eigen::Vector3d pivot_in_chassis(xs[i], y, w.radius_m - chassis_z);
-    Transform T_world_wheel = T_world_start;
-    T_world_wheel.translation() = T_world_start * pivot_in_chassis;
-    wheels_[size_t(i)] =
-        physics.add_dynamic_cylinder(T_world_wheel, w.radius_m, 0.5 * w.width_m, w.mass_kg, tyre);
+  for (size_t i = 0; i < 4; ++i) {
+    wheels_[i] =
+        physics.add_dynamic_cylinder(p.wheels[i], w.radius_m, 0.5 * w.width_m, w.mass_kg, tyre);
     // The cylinder's axis is its local y, parallel to the chassis' y: rotation about +y rolls
     // the wheel forwards.
-    hinges_[size_t(i)] =
-        physics.add_hinge(chassis_, wheels_[size_t(i)], pivot_in_chassis, Eigen::Vector3d::UnitY(),
+    hinges_[i] =
+        physics.add_hinge(chassis_, wheels_[i], p.pivots_in_chassis[i], Eigen::Vector3d::UnitY(),
                           Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY());
   }
   command(Twist{});
+  step_motors(0.0);
+}
+
+void P3at::place(const Pose2& start, double ground_z_m) {
+  const Placement p = placement(params_, start, ground_z_m);
+  physics_.place_body(chassis_, p.chassis);
+  for (size_t i = 0; i < 4; ++i) physics_.place_body(wheels_[i], p.wheels[i]);
+  command(Twist{});
+  set_left_radps_ = set_right_radps_ = 0.0;
   step_motors(0.0);
 }
 

@@ -21,6 +21,9 @@ class P3at {
   // Places the robot with its wheels on the ground at `ground_z_m` below `start`.
   P3at(PhysicsWorld& physics, const RobotParams& params, const Pose2& start, double ground_z_m);
 
+  // Puts the robot back at rest at `start`, wheels on the ground at ground_z_m (as built).
+  void place(const Pose2& start, double ground_z_m);
+
   // Sets the wheel speed targets for a body velocity (kinematic skid-steer model with the real
   // track); the motors approach them at the acceleration limit, one step_motors() at a time.
   void command(const Twist& twist);

@@ -17,6 +17,7 @@ set(RESCUE_TESTS
   robot_physics_test
   seg_dataset_test
   semantic_map_test
+  topology_test
   route_follower_test
 )
 set(RESCUE_TEST_ENV "")

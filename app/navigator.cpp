@@ -1,0 +1,172 @@
+#include "app/navigator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "robot/route_follower.hpp"
+
+namespace rescue {
+
+Navigator::Navigator(const ControllerParams& controller, const NavigationOptions& options,
+                     Topology topology, const TraversabilityMap& map, const Eigen::Vector2d& goal_m)
+    : controller_(controller),
+      options_(options),
+      topo_(std::move(topology)),
+      map_(map),
+      goal_m_(goal_m) {}
+
+int Navigator::nearest_node(const Eigen::Vector2d& p, bool need_free_segment) const {
+  int best = -1, best_any = -1;
+  double best_d = std::numeric_limits<double>::infinity(), best_any_d = best_d;
+  for (size_t i = 0; i < topo_.nodes.size(); ++i) {
+    const Eigen::Vector2d q = topo_.nodes[i].position_m.head<2>();
+    const double d = (q - p).norm();
+    if (d < best_any_d) best_any_d = d, best_any = int(i);
+    if (d < best_d && map_.segment_free(p, q)) best_d = d, best = int(i);
+  }
+  return best >= 0 || need_free_segment ? best : best_any;
+}
+
+void Navigator::finish(const std::string& reason, bool reached) {
+  state_ = State::done;
+  end_reason_ = reason;
+  goal_reached_ = reached;
+}
+
+void Navigator::plan(const Pose2& pose, double t_s) {
+  const Eigen::Vector2d p(pose.x_m, pose.y_m);
+  ++replans_;
+  if (!map_.free_at(goal_m_)) {
+    // A goal in a cell the map does not know well enough (or too near an obstacle): the
+    // nearest free point within the tolerance, else the goal is not reachable.
+    Eigen::Vector2d snapped;
+    if (map_.nearest_free(goal_m_, options_.goal_snap_m, snapped)) {
+      goal_m_ = snapped;
+      ++goal_snaps_;
+    } else {
+      finish("goal_not_free", false);
+      return;
+    }
+  }
+  goal_node_ = nearest_node(goal_m_, true);
+  if (goal_node_ < 0) {
+    finish("goal_unreachable_on_graph", false);
+    return;
+  }
+  const int start = nearest_node(p, false);
+  if (start < 0) {
+    finish("no_start_node", false);
+    return;
+  }
+  std::vector<TopoEdge> edges;
+  for (const TopoEdge& e : topo_.edges) {
+    if (!blocked_.count({std::min(e.a, e.b), std::max(e.a, e.b)})) edges.push_back(e);
+  }
+  double length = 0.0;
+  plan_ = shortest_path(topo_.nodes.size(), edges, start, goal_node_, &length);
+  if (plan_.empty()) {
+    finish("goal_unreachable_on_graph", false);
+    return;
+  }
+  if (first_plan_.empty()) first_plan_ = plan_, planned_length_m_ = length;
+  // The first node is where the robot already is (or the node it drives to first).
+  const Eigen::Vector2d first = topo_.nodes[size_t(plan_.front())].position_m.head<2>();
+  if ((first - p).norm() <= controller_.waypoint_tolerance_m) {
+    from_node_ = plan_.front();
+    plan_.erase(plan_.begin());
+  } else {
+    from_node_ = -1;
+  }
+  to_goal_ = plan_.empty();
+  target_m_ = to_goal_ ? goal_m_ : topo_.nodes[size_t(plan_.front())].position_m.head<2>();
+  leg_start_s_ = t_s;
+  leg_budget_s_ = options_.slack_s + 2.0 * (target_m_ - p).norm() / controller_.speed_mps;
+  state_ = State::drive;
+}
+
+Twist Navigator::update(const Pose2& pose, double t_s) {
+  const Eigen::Vector2d p(pose.x_m, pose.y_m);
+  switch (state_) {
+    case State::done:
+      return Twist{};
+    case State::plan:
+      plan(pose, t_s);
+      return Twist{};
+    case State::hold:
+      if (t_s >= until_s_) state_ = State::plan;
+      return Twist{};
+    case State::backoff:
+      if (t_s >= until_s_) {
+        state_ = State::plan;
+        return Twist{};
+      }
+      return Twist{-options_.backoff_speed_mps, 0.0};
+    case State::drive:
+      break;
+  }
+  const double tolerance = to_goal_ ? options_.goal_tolerance_m : controller_.waypoint_tolerance_m;
+  if ((target_m_ - p).norm() <= tolerance) {
+    if (to_goal_) {
+      finish("goal_reached", true);
+      return Twist{};
+    }
+    ++nodes_reached_;
+    from_node_ = plan_.front();
+    plan_.erase(plan_.begin());
+    if (plan_.empty()) {
+      // At the goal's node: on to the goal itself.
+      to_goal_ = true;
+      target_m_ = goal_m_;
+      leg_start_s_ = t_s;
+      leg_budget_s_ = options_.slack_s + 2.0 * (target_m_ - p).norm() / controller_.speed_mps;
+      return Twist{};
+    }
+    // The study's rule: stop at each node and replan.
+    state_ = State::hold;
+    until_s_ = t_s + options_.node_stop_s;
+    return Twist{};
+  }
+  if (t_s - leg_start_s_ > leg_budget_s_) {
+    // Stuck (on a ramp's edge, against a wall): give up this leg's edge and replan.
+    if (++tries_ > options_.max_tries) {
+      finish("stuck", false);
+      return Twist{};
+    }
+    if (from_node_ >= 0 && !plan_.empty()) {
+      blocked_.insert({std::min(from_node_, plan_.front()), std::max(from_node_, plan_.front())});
+    }
+    state_ = State::backoff;
+    until_s_ = t_s + options_.backoff_s;
+    return Twist{-options_.backoff_speed_mps, 0.0};
+  }
+  const Eigen::Vector2d d = target_m_ - p;
+  const double error = wrap_angle_rad(std::atan2(d.y(), d.x()) - pose.yaw_rad);
+  Twist twist;
+  twist.omega_radps = RouteFollower::turn_rate(controller_, error);
+  if (std::abs(error) <= deg_to_rad(controller_.turn_in_place_above_deg)) {
+    const bool on_ramp = map_.kind_at(p) == CellKind::inclined_ramp;
+    twist.v_mps =
+        on_ramp ? std::min(options_.ramp_speed_mps, controller_.speed_mps) : controller_.speed_mps;
+  }
+  return twist;
+}
+
+nlohmann::json Navigator::report() const {
+  nlohmann::json plan = nlohmann::json::array();
+  for (const int i : first_plan_) plan.push_back(i);
+  return {{"goal_reached", goal_reached_},
+          {"end_reason", end_reason_},
+          {"goal_m", {goal_m_.x(), goal_m_.y()}},
+          {"goal_node", goal_node_},
+          {"path_nodes", first_plan_.size()},
+          {"planned_path", plan},
+          {"planned_length_m", planned_length_m_},
+          {"nodes_reached", nodes_reached_},
+          {"replans", replans_},
+          {"legs_given_up", tries_},
+          {"goal_snapped", goal_snaps_ > 0},
+          {"nearest_node_to_goal", nearest_node(goal_m_, false)}};
+}
+
+}  // namespace rescue

@@ -1,0 +1,204 @@
+#include "app/topology_mapper.hpp"
+
+#include <chrono>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "app/image_files.hpp"
+#include "app/semantic_mapper.hpp"
+#include "app/truth_map.hpp"
+#include "engine/atomic_file.hpp"
+#include "perception/seg_dataset.hpp"
+
+namespace rescue {
+
+TopologyBuild build_mission_topology(const OccupancyGrid& grid,
+                                     const std::vector<std::uint8_t>& voxel_classes,
+                                     const std::vector<Eigen::Vector3d>& track_m,
+                                     const TopologyOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::uint8_t> classes = voxel_classes;
+  fill_unclassified(grid, classes);
+  TopologyBuild build{TraversabilityMap::from_maps(grid, classes, options.traversability),
+                      find_segments(grid, classes),
+                      {},
+                      0.0};
+  build.map.mark_driven(track_m, options.track_radius_m);
+  const std::vector<std::uint8_t> walls = class_cells(grid, classes, int(SegClass::wall));
+  const Eigen::Vector2d start = track_m.empty() ? Eigen::Vector2d(Eigen::Vector2d::Zero())
+                                                : Eigen::Vector2d(track_m.back().head<2>());
+  build.topology = build_topology(build.segments, build.map, walls, start, options.graph);
+  build.build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return build;
+}
+
+nlohmann::json topology_report(const TopologyBuild& build, const ArenaModel& model,
+                               const TraversabilityMap& truth) {
+  const Topology& t = build.topology;
+  nlohmann::json by_class = nlohmann::json::object();
+  for (int c = 0; c < kSegClassCount; ++c) by_class[seg_class_name(c)] = 0;
+  for (const TopoNode& n : t.nodes)
+    by_class[seg_class_name(n.seg_class)] = by_class[seg_class_name(n.seg_class)].get<int>() + 1;
+  size_t crossing = 0, not_drivable = 0, off_truth = 0;
+  for (const TopoEdge& e : t.edges) {
+    const Eigen::Vector2d a = t.nodes[size_t(e.a)].position_m.head<2>();
+    const Eigen::Vector2d b = t.nodes[size_t(e.b)].position_m.head<2>();
+    crossing += crosses_true_wall(model, a, b);
+    not_drivable += !truth.segment_free(a, b);
+  }
+  for (const TopoNode& n : t.nodes) off_truth += !truth.free_at(n.position_m.head<2>());
+  nlohmann::json segments = nlohmann::json::object();
+  for (int c = 0; c < kSegClassCount; ++c) segments[seg_class_name(c)] = 0;
+  for (const Segment& s : build.segments) {
+    segments[seg_class_name(s.seg_class)] = segments[seg_class_name(s.seg_class)].get<int>() + 1;
+  }
+  return {{"nodes", t.nodes.size()},
+          {"nodes_by_class", by_class},
+          {"edges", t.edges.size()},
+          {"edges_crossing_walls", crossing},
+          {"edges_not_drivable", not_drivable},
+          {"nodes_off_truth", off_truth},
+          {"segments", segments},
+          {"candidate_edges", t.candidate_edges},
+          {"rejected_blocked", t.rejected_blocked},
+          {"rejected_crossing_walls", t.rejected_crossing_walls},
+          {"mst_reruns", t.mst_reruns},
+          {"floor_cells", t.floor_cells},
+          {"floor_cells_covered", t.floor_cells_covered},
+          {"connector_nodes", t.connector_nodes},
+          {"build_ms", build.build_ms}};
+}
+
+namespace {
+
+std::string graphml(const Topology& t) {
+  std::ostringstream s;
+  s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+       "<graphml xmlns=\"http://graphml.graphdrawing.org/xmlns\">\n"
+       "  <key id=\"class\" for=\"node\" attr.name=\"class\" attr.type=\"string\"/>\n"
+       "  <key id=\"x\" for=\"node\" attr.name=\"x_m\" attr.type=\"double\"/>\n"
+       "  <key id=\"y\" for=\"node\" attr.name=\"y_m\" attr.type=\"double\"/>\n"
+       "  <key id=\"z\" for=\"node\" attr.name=\"z_m\" attr.type=\"double\"/>\n"
+       "  <key id=\"w\" for=\"edge\" attr.name=\"weight_m\" attr.type=\"double\"/>\n"
+       "  <graph id=\"topology\" edgedefault=\"undirected\">\n";
+  for (size_t i = 0; i < t.nodes.size(); ++i) {
+    const TopoNode& n = t.nodes[i];
+    s << "    <node id=\"n" << i << "\"><data key=\"class\">" << seg_class_name(n.seg_class)
+      << "</data><data key=\"x\">" << n.position_m.x() << "</data><data key=\"y\">"
+      << n.position_m.y() << "</data><data key=\"z\">" << n.position_m.z() << "</data></node>\n";
+  }
+  for (size_t i = 0; i < t.edges.size(); ++i) {
+    const TopoEdge& e = t.edges[i];
+    s << "    <edge id=\"e" << i << "\" source=\"n" << e.a << "\" target=\"n" << e.b
+      << "\"><data key=\"w\">" << e.weight_m << "</data></edge>\n";
+  }
+  s << "  </graph>\n</graphml>\n";
+  return s.str();
+}
+
+}  // namespace
+
+void write_topology_exports(const std::filesystem::path& dir, const TopologyBuild& build,
+                            const OccupancyGrid& grid,
+                            const std::vector<std::uint8_t>& voxel_classes,
+                            const std::vector<int>& path) {
+  const Topology& t = build.topology;
+  nlohmann::json nodes = nlohmann::json::array(), edges = nlohmann::json::array();
+  for (size_t i = 0; i < t.nodes.size(); ++i) {
+    const TopoNode& n = t.nodes[i];
+    nodes.push_back({{"id", i},
+                     {"class", seg_class_name(n.seg_class)},
+                     {"position_m", {n.position_m.x(), n.position_m.y(), n.position_m.z()}}});
+  }
+  for (const TopoEdge& e : t.edges)
+    edges.push_back({{"a", e.a}, {"b", e.b}, {"weight_m", e.weight_m}});
+  write_file_atomic(
+      dir / "topology.json",
+      nlohmann::json{{"nodes", nodes}, {"edges", edges}, {"path", path}}.dump(2) + "\n");
+  write_file_atomic(dir / "topology.graphml", graphml(t));
+
+  // The picture: the top-down semantic map (as semantic_map_top.png), edges, path, nodes.
+  constexpr int kScale = 8;
+  const Eigen::Vector3i dims = grid.spec().dims;
+  cv::Mat mat(dims.y() * kScale, dims.x() * kScale, CV_8UC3, cv::Scalar(128, 128, 128));
+  for (int z = 0; z < dims.z(); ++z) {
+    for (int y = 0; y < dims.y(); ++y) {
+      for (int x = 0; x < dims.x(); ++x) {
+        const std::uint8_t c = voxel_classes[grid.index({x, y, z})];
+        if (c >= kSegClassCount) continue;
+        const Rgb8 colour = seg_class_colour(c);
+        cv::rectangle(mat, cv::Rect(x * kScale, (dims.y() - 1 - y) * kScale, kScale, kScale),
+                      cv::Scalar(colour.b, colour.g, colour.r), cv::FILLED);
+      }
+    }
+  }
+  const auto pixel = [&](const Eigen::Vector3d& p) {
+    const double u = (p.x() - grid.spec().origin_m.x()) / grid.spec().resolution_m * kScale;
+    const double v = (p.y() - grid.spec().origin_m.y()) / grid.spec().resolution_m * kScale;
+    return cv::Point(int(u), int(dims.y() * kScale - v));
+  };
+  for (const TopoEdge& e : t.edges) {
+    cv::line(mat, pixel(t.nodes[size_t(e.a)].position_m), pixel(t.nodes[size_t(e.b)].position_m),
+             cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
+  }
+  for (size_t k = 1; k < path.size(); ++k) {
+    cv::line(mat, pixel(t.nodes[size_t(path[k - 1])].position_m),
+             pixel(t.nodes[size_t(path[k])].position_m), cv::Scalar(0, 160, 0), 5, cv::LINE_AA);
+  }
+  for (const TopoNode& n : t.nodes) {
+    const Rgb8 colour = seg_class_colour(n.seg_class);
+    cv::circle(mat, pixel(n.position_m), 9, cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA);
+    cv::circle(mat, pixel(n.position_m), 7, cv::Scalar(colour.b, colour.g, colour.r), cv::FILLED,
+               cv::LINE_AA);
+  }
+  ColorImage image(mat.cols, mat.rows);
+  for (int v = 0; v < mat.rows; ++v) {
+    for (int u = 0; u < mat.cols; ++u) {
+      const cv::Vec3b p = mat.at<cv::Vec3b>(v, u);
+      image.at(u, v) = {p[2], p[1], p[0]};
+    }
+  }
+  write_color_png(dir / "topology.png", image);
+
+  // The traversability the edges were checked against: free cells by surface (floor yellow,
+  // inclined ramp blue, flat ramp pink), cells the robot's centre may not take darker,
+  // obstacles red, unknown grey.
+  const TraversabilityMap& map = build.map;
+  constexpr int kCell = 8;
+  ColorImage trav(map.spec().dims.x() * kCell, map.spec().dims.y() * kCell);
+  for (int y = 0; y < map.spec().dims.y(); ++y) {
+    for (int x = 0; x < map.spec().dims.x(); ++x) {
+      const size_t i = map.index({x, y});
+      Rgb8 c{128, 128, 128};
+      switch (map.kind(i)) {
+        case CellKind::floor:
+          c = seg_class_colour(int(SegClass::floor));
+          break;
+        case CellKind::inclined_ramp:
+          c = seg_class_colour(int(SegClass::inclined_ramp));
+          break;
+        case CellKind::flat_ramp:
+          c = seg_class_colour(int(SegClass::flat_ramp));
+          break;
+        case CellKind::obstacle:
+          c = {200, 0, 0};
+          break;
+        case CellKind::unknown:
+          break;
+      }
+      if (!map.free(i) && map.kind(i) != CellKind::obstacle) {
+        c = {std::uint8_t(c.r / 2), std::uint8_t(c.g / 2), std::uint8_t(c.b / 2)};
+      }
+      for (int dv = 0; dv < kCell; ++dv) {
+        for (int du = 0; du < kCell; ++du) {
+          trav.at(x * kCell + du, (map.spec().dims.y() - 1 - y) * kCell + dv) = c;
+        }
+      }
+    }
+  }
+  write_color_png(dir / "traversability.png", trav);
+}
+
+}  // namespace rescue

@@ -1,0 +1,51 @@
+#pragma once
+// The mission's topological map: built from the metric map and its semantic classes, scored
+// against the arena's truth, and written out (JSON, GraphML, a picture over the semantic map).
+
+#include <filesystem>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mapping/topology.hpp"
+#include "mapping/traversability.hpp"
+#include "world/arena_model.hpp"
+
+namespace rescue {
+
+struct TopologyOptions {
+  TopologyParams graph;
+  TraversabilityParams traversability;
+  double history_every_s = 30.0;  // the graph is rebuilt this often during the mapping drive
+  double track_radius_m = 0.25;   // ground within this of the driven track carries the robot
+};
+
+struct TopologyBuild {
+  TraversabilityMap map;
+  std::vector<Segment> segments;
+  Topology topology;
+  double build_ms = 0.0;
+};
+
+// Builds the graph over the maps as they are; track_m is where the robot has driven (world x, y
+// and ground z, as it believes), the last point where it stands.
+TopologyBuild build_mission_topology(const OccupancyGrid& grid,
+                                     const std::vector<std::uint8_t>& voxel_classes,
+                                     const std::vector<Eigen::Vector3d>& track_m,
+                                     const TopologyOptions& options);
+
+// The report section `topology`: nodes, nodes_by_class, edges, edges_crossing_walls (counted
+// against the true walls), edges_not_drivable (straight drives the true traversability does
+// not allow), nodes_off_truth (nodes where the truth has no room for the robot), and how the
+// edges were chosen.
+nlohmann::json topology_report(const TopologyBuild& build, const ArenaModel& model,
+                               const TraversabilityMap& truth);
+
+// topology.json (nodes with class and position, edges with weights), topology.graphml and
+// topology.png (the graph and `path` over the top-down semantic map, nodes coloured by class).
+void write_topology_exports(const std::filesystem::path& dir, const TopologyBuild& build,
+                            const OccupancyGrid& grid,
+                            const std::vector<std::uint8_t>& voxel_classes,
+                            const std::vector<int>& path);
+
+}  // namespace rescue

@@ -1,0 +1,482 @@
+#include "mapping/topology.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <numeric>
+#include <queue>
+
+#include <Eigen/Dense>
+
+#include "perception/seg_dataset.hpp"
+
+namespace rescue {
+
+namespace {
+
+constexpr double kRadToDeg = 57.29577951308232;
+
+// Union-find for Kruskal.
+struct Forest {
+  explicit Forest(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), size_t(0)); }
+  size_t root(size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  bool join(size_t a, size_t b) {
+    a = root(a), b = root(b);
+    if (a == b) return false;
+    parent[b] = a;
+    return true;
+  }
+  std::vector<size_t> parent;
+};
+
+Segment describe(const OccupancyGrid& grid, const std::vector<size_t>& voxels, int seg_class) {
+  Segment s;
+  s.seg_class = seg_class;
+  s.voxels = voxels.size();
+  s.min_m = Eigen::Vector3d::Constant(1e300);
+  s.max_m = -s.min_m;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> centres;
+  centres.reserve(voxels.size());
+  const Eigen::Vector3i dims = grid.spec().dims;
+  for (const size_t i : voxels) {
+    const Eigen::Vector3i key(int(i % size_t(dims.x())),
+                              int(i / size_t(dims.x()) % size_t(dims.y())),
+                              int(i / (size_t(dims.x()) * size_t(dims.y()))));
+    const Eigen::Vector3d c = grid.centre_of(key);
+    centres.push_back(c);
+    s.min_m = s.min_m.cwiseMin(c);
+    s.max_m = s.max_m.cwiseMax(c);
+    sum += c;
+  }
+  s.centroid_m = sum / double(voxels.size());
+  const Eigen::Vector2d c2 = s.centroid_m.head<2>();
+  if (seg_class == int(SegClass::inclined_ramp)) {
+    // z = a x + b y + c by least squares, about the centroid for conditioning.
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : centres) {
+      const Eigen::Vector3d row(p.x() - c2.x(), p.y() - c2.y(), 1.0);
+      A += row * row.transpose();
+      rhs += row * (p.z() - s.centroid_m.z());
+    }
+    const Eigen::Vector3d plane = A.ldlt().solve(rhs);
+    const Eigen::Vector2d gradient(plane.x(), plane.y());
+    if (gradient.norm() > 1e-6) {
+      s.downhill = -gradient.normalized();
+      s.slope_deg = std::atan(gradient.norm()) * kRadToDeg;
+    }
+    double lowest = -1e300;
+    for (const Eigen::Vector3d& p : centres) {
+      lowest = std::max(lowest, (p.head<2>() - c2).dot(s.downhill));
+    }
+    // The voxel centres stop half a voxel short of the edge.
+    s.bottom_edge_m = c2 + s.downhill * (lowest + 0.5 * grid.spec().resolution_m);
+  }
+  // The longer horizontal axis (principal component) and the extent along it.
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector3d& p : centres)
+    cov += (p.head<2>() - c2) * (p.head<2>() - c2).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  s.long_axis = eig.eigenvectors().col(1);
+  double lo = 1e300, hi = -1e300;
+  for (const Eigen::Vector3d& p : centres) {
+    const double t = (p.head<2>() - c2).dot(s.long_axis);
+    lo = std::min(lo, t), hi = std::max(hi, t);
+  }
+  s.length_m = hi - lo + grid.spec().resolution_m;
+  return s;
+}
+
+// The free point nearest `p` (itself when free), within `radius_m`; false if none.
+bool place(const TraversabilityMap& map, const Eigen::Vector2d& p, double radius_m,
+           Eigen::Vector2d& out) {
+  if (map.free_at(p)) {
+    out = p;
+    return true;
+  }
+  return map.nearest_free(p, radius_m, out);
+}
+
+TopoNode make_node(const TraversabilityMap& map, const Eigen::Vector2d& p, int seg_class,
+                   int segment) {
+  const Eigen::Vector2i c = map.cell_of(p);
+  const double z = map.contains(c) ? map.surface_z_m(map.index(c)) : 0.0;
+  return {Eigen::Vector3d(p.x(), p.y(), z), seg_class, segment};
+}
+
+}  // namespace
+
+void fill_unclassified(const OccupancyGrid& grid, std::vector<std::uint8_t>& voxel_classes,
+                       int passes) {
+  for (int pass = 0; pass < passes; ++pass) {
+    std::vector<std::pair<size_t, std::uint8_t>> filled;
+    for (size_t i = 0; i < voxel_classes.size(); ++i) {
+      if (voxel_classes[i] < kSegClassCount || grid.state(i) != VoxelState::occupied) continue;
+      const Eigen::Vector3i key = grid.key_of_index(i);
+      int votes[kSegClassCount] = {};
+      for (int dz = -1; dz <= 1; ++dz) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Eigen::Vector3i k = key + Eigen::Vector3i(dx, dy, dz);
+            if (!grid.contains(k)) continue;
+            const std::uint8_t c = voxel_classes[grid.index(k)];
+            if (c < kSegClassCount) ++votes[c];
+          }
+        }
+      }
+      const int best = int(std::max_element(votes, votes + kSegClassCount) - votes);
+      if (votes[best] > 0) filled.push_back({i, std::uint8_t(best)});
+    }
+    if (filled.empty()) break;
+    for (const auto& [i, c] : filled) voxel_classes[i] = c;
+  }
+}
+
+std::vector<Segment> find_segments(const OccupancyGrid& grid,
+                                   const std::vector<std::uint8_t>& voxel_classes,
+                                   size_t min_voxels) {
+  const Eigen::Vector3i dims = grid.spec().dims;
+  std::vector<std::uint8_t> seen(voxel_classes.size(), 0);
+  std::vector<Segment> segments;
+  std::vector<size_t> voxels;
+  std::deque<size_t> queue;
+  for (size_t start = 0; start < voxel_classes.size(); ++start) {
+    const std::uint8_t cls = voxel_classes[start];
+    if (seen[start] || cls >= kSegClassCount || grid.state(start) != VoxelState::occupied) continue;
+    voxels.clear();
+    queue.assign(1, start);
+    seen[start] = 1;
+    while (!queue.empty()) {
+      const size_t i = queue.front();
+      queue.pop_front();
+      voxels.push_back(i);
+      const int x = int(i % size_t(dims.x())), y = int(i / size_t(dims.x()) % size_t(dims.y())),
+                z = int(i / (size_t(dims.x()) * size_t(dims.y())));
+      for (int dz = -1; dz <= 1; ++dz) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Eigen::Vector3i k(x + dx, y + dy, z + dz);
+            if (!grid.contains(k)) continue;
+            const size_t j = grid.index(k);
+            if (seen[j] || voxel_classes[j] != cls || grid.state(j) != VoxelState::occupied)
+              continue;
+            seen[j] = 1;
+            queue.push_back(j);
+          }
+        }
+      }
+    }
+    if (voxels.size() >= min_voxels) segments.push_back(describe(grid, voxels, cls));
+  }
+  return segments;
+}
+
+std::vector<std::uint8_t> class_cells(const OccupancyGrid& grid,
+                                      const std::vector<std::uint8_t>& voxel_classes,
+                                      int seg_class) {
+  const Eigen::Vector3i dims = grid.spec().dims;
+  const size_t columns = size_t(dims.x()) * size_t(dims.y());
+  std::vector<std::uint8_t> cells(columns, 0);
+  for (size_t i = 0; i < voxel_classes.size(); ++i) {
+    if (voxel_classes[i] == seg_class && grid.state(i) == VoxelState::occupied) {
+      cells[i % columns] = 1;
+    }
+  }
+  return cells;
+}
+
+bool segment_touches(const CellSpec& spec, const std::vector<std::uint8_t>& cells,
+                     const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m, double radius_m) {
+  // Every marked cell whose centre lies within radius + half a cell diagonal of the segment.
+  const double reach = radius_m + 0.5 * std::sqrt(2.0) * spec.resolution_m;
+  const Eigen::Vector2d lo = a_m.cwiseMin(b_m).array() - reach,
+                        hi = a_m.cwiseMax(b_m).array() + reach;
+  const auto cell = [&](double v, int axis) {
+    return std::clamp(int(std::floor((v - spec.origin_m[axis]) / spec.resolution_m)), 0,
+                      spec.dims[axis] - 1);
+  };
+  const Eigen::Vector2d d = b_m - a_m;
+  const double len_sq = d.squaredNorm();
+  for (int y = cell(lo.y(), 1); y <= cell(hi.y(), 1); ++y) {
+    for (int x = cell(lo.x(), 0); x <= cell(hi.x(), 0); ++x) {
+      if (!cells[size_t(y) * size_t(spec.dims.x()) + size_t(x)]) continue;
+      const Eigen::Vector2d c =
+          spec.origin_m + spec.resolution_m * Eigen::Vector2d(x + 0.5, y + 0.5);
+      const double t = len_sq > 0 ? std::clamp((c - a_m).dot(d) / len_sq, 0.0, 1.0) : 0.0;
+      if ((a_m + t * d - c).norm() <= radius_m + 0.5 * spec.resolution_m) return true;
+    }
+  }
+  return false;
+}
+
+std::vector<size_t> minimum_spanning_forest(size_t node_count, const std::vector<TopoEdge>& edges) {
+  std::vector<size_t> order(edges.size());
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return edges[a].weight_m < edges[b].weight_m; });
+  Forest forest(node_count);
+  std::vector<size_t> chosen;
+  for (const size_t e : order) {
+    if (forest.join(size_t(edges[e].a), size_t(edges[e].b))) chosen.push_back(e);
+  }
+  return chosen;
+}
+
+std::vector<int> shortest_path(size_t node_count, const std::vector<TopoEdge>& edges, int from,
+                               int to, double* length_m) {
+  if (from < 0 || to < 0 || size_t(from) >= node_count || size_t(to) >= node_count) return {};
+  std::vector<std::vector<std::pair<int, double>>> adjacent(node_count);
+  for (const TopoEdge& e : edges) {
+    adjacent[size_t(e.a)].push_back({e.b, e.weight_m});
+    adjacent[size_t(e.b)].push_back({e.a, e.weight_m});
+  }
+  std::vector<double> dist(node_count, std::numeric_limits<double>::infinity());
+  std::vector<int> previous(node_count, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  dist[size_t(from)] = 0.0;
+  queue.push({0.0, from});
+  while (!queue.empty()) {
+    const auto [d, i] = queue.top();
+    queue.pop();
+    if (d > dist[size_t(i)]) continue;
+    if (i == to) break;
+    for (const auto& [j, w] : adjacent[size_t(i)]) {
+      if (d + w < dist[size_t(j)]) {
+        dist[size_t(j)] = d + w;
+        previous[size_t(j)] = i;
+        queue.push({d + w, j});
+      }
+    }
+  }
+  if (!std::isfinite(dist[size_t(to)])) return {};
+  std::vector<int> path;
+  for (int i = to; i != -1; i = previous[size_t(i)]) path.push_back(i);
+  std::reverse(path.begin(), path.end());
+  if (length_m) *length_m = dist[size_t(to)];
+  return path;
+}
+
+Topology build_topology(const std::vector<Segment>& segments, const TraversabilityMap& map,
+                        const std::vector<std::uint8_t>& wall_cells, const Eigen::Vector2d& start_m,
+                        const TopologyParams& params) {
+  Topology topo;
+  const double res = map.spec().resolution_m;
+  // Ramp nodes: on the flat ground beyond each inclined ramp's bottom edge.
+  for (size_t s = 0; s < segments.size(); ++s) {
+    const Segment& seg = segments[s];
+    if (seg.seg_class != int(SegClass::inclined_ramp) || seg.downhill.isZero()) continue;
+    Eigen::Vector2d at;
+    bool placed = false;
+    for (double extra = 0.0; extra <= 0.4 + 1e-9 && !placed; extra += 0.05) {
+      const Eigen::Vector2d p =
+          seg.bottom_edge_m + seg.downhill * (params.ramp_node_offset_m + extra);
+      if (map.free_at(p) && map.kind_at(p) == CellKind::floor) at = p, placed = true;
+    }
+    if (placed) topo.nodes.push_back(make_node(map, at, seg.seg_class, int(s)));
+  }
+  // Flat ramps: the middle, or the middle of each half when long.
+  for (size_t s = 0; s < segments.size(); ++s) {
+    const Segment& seg = segments[s];
+    if (seg.seg_class != int(SegClass::flat_ramp)) continue;
+    const Eigen::Vector2d c = seg.centroid_m.head<2>();
+    std::vector<Eigen::Vector2d> points{c};
+    if (seg.length_m > params.split_flat_ramp_above_m) {
+      points = {c - seg.long_axis * (0.25 * seg.length_m),
+                c + seg.long_axis * (0.25 * seg.length_m)};
+    }
+    for (const Eigen::Vector2d& p : points) {
+      Eigen::Vector2d at;
+      if (place(map, p, 0.3, at) && map.kind_at(at) == CellKind::flat_ramp) {
+        topo.nodes.push_back(make_node(map, at, seg.seg_class, int(s)));
+      }
+    }
+  }
+  // Floor nodes: a greedy cover of the reachable floor, after what the ramp nodes cover.
+  Eigen::Vector2d from = start_m;
+  if (!map.free_at(from)) map.nearest_free(start_m, 0.5, from);
+  const std::vector<std::uint8_t> reachable = map.reachable_from(from);
+  const int nx = map.spec().dims.x(), ny = map.spec().dims.y();
+  std::vector<size_t> universe;
+  for (size_t i = 0; i < reachable.size(); ++i) {
+    if (reachable[i] && map.kind(i) == CellKind::floor) universe.push_back(i);
+  }
+  topo.floor_cells = universe.size();
+  std::vector<std::uint8_t> in_universe(reachable.size(), 0), covered(reachable.size(), 0);
+  for (const size_t i : universe) in_universe[i] = 1;
+  const double radius = params.floor_cover_radius_m;
+  const int r_cells = int(std::ceil(radius / res));
+  const auto cells_seen_from = [&](const Eigen::Vector2d& p) {
+    std::vector<size_t> seen;
+    const Eigen::Vector2i c = map.cell_of(p);
+    for (int dy = -r_cells; dy <= r_cells; ++dy) {
+      for (int dx = -r_cells; dx <= r_cells; ++dx) {
+        const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
+        if (!map.contains(q)) continue;
+        const size_t i = map.index(q);
+        if (!in_universe[i]) continue;
+        const Eigen::Vector2d centre = map.centre_of(q);
+        if ((centre - p).norm() > radius || !map.segment_free(p, centre)) continue;
+        seen.push_back(i);
+      }
+    }
+    return seen;
+  };
+  for (const TopoNode& n : topo.nodes) {
+    for (const size_t i : cells_seen_from(n.position_m.head<2>())) covered[i] = 1;
+  }
+  struct Candidate {
+    Eigen::Vector2d at;
+    std::vector<size_t> cells;
+  };
+  std::vector<Candidate> candidates;
+  const int stride = std::max(1, int(std::lround(params.floor_candidate_spacing_m / res)));
+  for (int y = 0; y < ny; y += stride) {
+    for (int x = 0; x < nx; x += stride) {
+      const size_t i = map.index({x, y});
+      if (!in_universe[i]) continue;
+      Candidate c{map.centre_of({x, y}), {}};
+      c.cells = cells_seen_from(c.at);
+      if (!c.cells.empty()) candidates.push_back(std::move(c));
+    }
+  }
+  // Lazy greedy: a candidate's gain only falls as others are chosen.
+  const auto gain = [&](const Candidate& c) {
+    size_t g = 0;
+    for (const size_t i : c.cells) g += !covered[i];
+    return g;
+  };
+  std::priority_queue<std::pair<size_t, std::int64_t>> queue;  // gain, -index: earlier first
+  for (size_t k = 0; k < candidates.size(); ++k)
+    queue.push({gain(candidates[k]), -std::int64_t(k)});
+  while (!queue.empty()) {
+    const auto [g, neg_k] = queue.top();
+    queue.pop();
+    if (g == 0) break;
+    const Candidate& c = candidates[size_t(-neg_k)];
+    const size_t now = gain(c);
+    if (now != g) {
+      queue.push({now, neg_k});
+      continue;
+    }
+    for (const size_t i : c.cells) covered[i] = 1;
+    topo.nodes.push_back(make_node(map, c.at, int(SegClass::floor), -1));
+  }
+  // Cells no candidate sees (in corners between the candidates' lattice): a node on the cell.
+  for (const size_t i : universe) {
+    if (covered[i] || !map.free(i)) continue;
+    const Eigen::Vector2i cell(int(i % size_t(nx)), int(i / size_t(nx)));
+    Candidate c{map.centre_of(cell), {}};
+    c.cells = cells_seen_from(c.at);
+    for (const size_t j : c.cells) covered[j] = 1;
+    covered[i] = 1;
+    topo.nodes.push_back(make_node(map, c.at, int(SegClass::floor), -1));
+    candidates.push_back(std::move(c));
+  }
+  for (const size_t i : universe) topo.floor_cells_covered += covered[i];
+
+  // The cover ignores how nodes connect: where the nodes that straight drives can join fall
+  // into several groups, a candidate seen from two groups joins them (a corridor's corner), up
+  // to 64 of them.
+  const auto joinable = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - b).norm() <= params.max_edge_m && map.segment_free(a, b);
+  };
+  const auto at = [&](size_t i) -> Eigen::Vector2d { return topo.nodes[i].position_m.head<2>(); };
+  Forest groups(topo.nodes.size() + 64);  // room for the connectors added below
+  for (size_t i = 0; i < topo.nodes.size(); ++i) {
+    for (size_t j = i + 1; j < topo.nodes.size(); ++j) {
+      if (joinable(at(i), at(j))) groups.join(i, j);
+    }
+  }
+  std::vector<std::vector<size_t>> sees(candidates.size());  // the nodes each candidate joins
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    for (size_t i = 0; i < topo.nodes.size(); ++i) {
+      if (joinable(candidates[k].at, at(i))) sees[k].push_back(i);
+    }
+  }
+  for (int round = 0; round < 64; ++round) {
+    // The candidate that sees the most groups (at least two) joins them.
+    size_t best = candidates.size(), best_groups = 1;
+    std::vector<size_t> roots;
+    for (size_t k = 0; k < candidates.size(); ++k) {
+      if (sees[k].size() <= best_groups) continue;
+      roots.clear();
+      for (const size_t i : sees[k]) roots.push_back(groups.root(i));
+      std::sort(roots.begin(), roots.end());
+      const size_t distinct = size_t(std::unique(roots.begin(), roots.end()) - roots.begin());
+      if (distinct > best_groups) best_groups = distinct, best = k;
+    }
+    if (best == candidates.size()) break;
+    const size_t added = topo.nodes.size();
+    topo.nodes.push_back(make_node(map, candidates[best].at, int(SegClass::floor), -1));
+    ++topo.connector_nodes;
+    for (const size_t i : sees[best]) groups.join(i, added);
+    for (size_t k = 0; k < candidates.size(); ++k) {
+      if (joinable(candidates[k].at, at(added))) sees[k].push_back(added);
+    }
+  }
+
+  // Candidate edges: each node to its nearest nodes.
+  std::vector<TopoEdge> candidates_e;
+  std::vector<std::uint8_t> crosses;
+  const size_t n = topo.nodes.size();
+  std::vector<std::vector<std::uint8_t>> linked(n, std::vector<std::uint8_t>(n, 0));
+  for (size_t i = 0; i < n; ++i) {
+    std::vector<std::pair<double, size_t>> near;
+    for (size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double d = (topo.nodes[j].position_m - topo.nodes[i].position_m).norm();
+      if (d <= params.max_edge_m) near.push_back({d, j});
+    }
+    std::sort(near.begin(), near.end());
+    // Ramp and platform nodes are few and are where the floor meets the raised surfaces: they
+    // try every node in reach, floor nodes their nearest few.
+    const bool raised = topo.nodes[i].seg_class != int(SegClass::floor);
+    if (!raised && near.size() > size_t(params.neighbours)) near.resize(size_t(params.neighbours));
+    for (const auto& [d, j] : near) {
+      if (linked[i][j]) continue;
+      linked[i][j] = linked[j][i] = 1;
+      ++topo.candidate_edges;
+      const Eigen::Vector2d a = topo.nodes[i].position_m.head<2>(),
+                            b = topo.nodes[j].position_m.head<2>();
+      if (!map.segment_free(a, b)) {
+        ++topo.rejected_blocked;
+        continue;
+      }
+      const bool wall = segment_touches(map.spec(), wall_cells, a, b, map.params().robot_radius_m);
+      topo.rejected_crossing_walls += wall;
+      candidates_e.push_back({int(i), int(j), d});
+      crosses.push_back(wall);
+    }
+  }
+  if (params.keep_all_free_edges) {
+    for (size_t e = 0; e < candidates_e.size(); ++e) {
+      if (!crosses[e]) topo.edges.push_back(candidates_e[e]);
+    }
+    return topo;
+  }
+  // The study's tree: a minimum spanning tree, rebuilt with raised weights while a chosen edge
+  // crosses a wall; edges still crossing one at the end are dropped.
+  std::vector<TopoEdge> weighted = candidates_e;
+  std::vector<size_t> tree;
+  for (;;) {
+    tree = minimum_spanning_forest(n, weighted);
+    bool raised = false;
+    for (const size_t e : tree) {
+      if (crosses[e]) weighted[e].weight_m *= 10.0, raised = true;
+    }
+    if (!raised || topo.mst_reruns >= params.max_mst_reruns) break;
+    ++topo.mst_reruns;
+  }
+  for (const size_t e : tree) {
+    if (!crosses[e]) topo.edges.push_back(candidates_e[e]);
+  }
+  return topo;
+}
+
+}  // namespace rescue

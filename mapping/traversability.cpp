@@ -1,0 +1,281 @@
+#include "mapping/traversability.hpp"
+
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+
+#include "perception/seg_dataset.hpp"
+
+namespace rescue {
+
+namespace {
+
+// Cell offsets within a radius (cells), for inflating.
+std::vector<Eigen::Vector2i> disc(double radius_cells) {
+  std::vector<Eigen::Vector2i> offsets;
+  const int r = int(std::ceil(radius_cells));
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      if (dx * dx + dy * dy <= radius_cells * radius_cells + 1e-9) offsets.emplace_back(dx, dy);
+    }
+  }
+  return offsets;
+}
+
+bool walkable(CellKind k) {
+  return k == CellKind::floor || k == CellKind::inclined_ramp || k == CellKind::flat_ramp;
+}
+
+}  // namespace
+
+TraversabilityMap::TraversabilityMap(const CellSpec& spec, std::vector<CellKind> kind,
+                                     std::vector<float> surface_z_m,
+                                     const TraversabilityParams& params)
+    : spec_(spec), params_(params), kind_(std::move(kind)), surface_z_(std::move(surface_z_m)) {
+  if (kind_.size() != spec_.cell_count() || surface_z_.size() != spec_.cell_count()) {
+    throw std::invalid_argument("TraversabilityMap: per-cell arrays differ from the cell count");
+  }
+  inflate();
+}
+
+void TraversabilityMap::inflate() {
+  blocked_.assign(spec_.cell_count(), 0);
+  const auto obstacle_disc = disc(params_.robot_radius_m / spec_.resolution_m);
+  const auto unknown_disc = disc(params_.unknown_radius_m / spec_.resolution_m);
+  for (int y = 0; y < spec_.dims.y(); ++y) {
+    for (int x = 0; x < spec_.dims.x(); ++x) {
+      const size_t i = index({x, y});
+      if (walkable(kind_[i])) continue;
+      blocked_[i] = 1;
+      const auto& offsets = kind_[i] == CellKind::obstacle ? obstacle_disc : unknown_disc;
+      for (const Eigen::Vector2i& d : offsets) {
+        const Eigen::Vector2i c(x + d.x(), y + d.y());
+        if (contains(c)) blocked_[index(c)] = 1;
+      }
+    }
+  }
+}
+
+void TraversabilityMap::mark_driven(const std::vector<Eigen::Vector3d>& track_m, double radius_m) {
+  const auto offsets = disc(radius_m / spec_.resolution_m);
+  for (const Eigen::Vector3d& p : track_m) {
+    const Eigen::Vector2i c = cell_of(p.head<2>());
+    for (const Eigen::Vector2i& d : offsets) {
+      const Eigen::Vector2i q = c + d;
+      if (!contains(q) || kind_[index(q)] != CellKind::unknown) continue;
+      kind_[index(q)] = CellKind::floor;
+      surface_z_[index(q)] = float(p.z());
+    }
+  }
+  inflate();
+}
+
+TraversabilityMap TraversabilityMap::from_maps(const OccupancyGrid& grid,
+                                               const std::vector<std::uint8_t>& voxel_classes,
+                                               const TraversabilityParams& params) {
+  const GridSpec& g = grid.spec();
+  if (voxel_classes.size() != g.voxel_count()) {
+    throw std::invalid_argument("TraversabilityMap::from_maps: one class per voxel expected");
+  }
+  CellSpec spec;
+  spec.origin_m = g.origin_m.head<2>();
+  spec.resolution_m = g.resolution_m;
+  spec.dims = g.dims.head<2>();
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
+  std::vector<float> surface(spec.cell_count(), 0.0f);
+  std::vector<CellKind> walk(spec.cell_count(), CellKind::unknown);  // the surface's own kind
+  std::vector<std::uint8_t> band(spec.cell_count(), 0), wall(spec.cell_count(), 0);
+  const auto z_of = [&](int k) { return g.origin_m.z() + g.resolution_m * (k + 0.5); };
+  for (int y = 0; y < g.dims.y(); ++y) {
+    for (int x = 0; x < g.dims.x(); ++x) {
+      const size_t cell = size_t(y) * g.dims.x() + x;
+      int top = -1;
+      bool any_occupied = false;
+      for (int k = 0; k < g.dims.z() && z_of(k) <= params.max_surface_m; ++k) {
+        const size_t i = grid.index({x, y, k});
+        if (grid.state(i) != VoxelState::occupied) continue;
+        any_occupied = true;
+        const std::uint8_t c = voxel_classes[i];
+        if (c == std::uint8_t(SegClass::floor) || c == std::uint8_t(SegClass::inclined_ramp) ||
+            c == std::uint8_t(SegClass::flat_ramp)) {
+          top = k;
+        }
+      }
+      if (top < 0) {
+        // Occupied voxels with no walkable one below max_surface_m: a wall, a victim, or
+        // something unclassified. Higher up (a wall top) only counts when something is low.
+        for (int k = 0; k < g.dims.z() && !any_occupied; ++k) {
+          any_occupied = z_of(k) <= params.clearance_m &&
+                         grid.state(grid.index({x, y, k})) == VoxelState::occupied;
+        }
+        kind[cell] = any_occupied ? CellKind::obstacle : CellKind::unknown;
+        continue;
+      }
+      const double surface_z = z_of(top);
+      surface[cell] = float(surface_z);
+      const std::uint8_t c = voxel_classes[grid.index({x, y, top})];
+      kind[cell] = c == std::uint8_t(SegClass::floor)           ? CellKind::floor
+                   : c == std::uint8_t(SegClass::inclined_ramp) ? CellKind::inclined_ramp
+                                                                : CellKind::flat_ramp;
+      walk[cell] = kind[cell];
+      // Anything occupied above the surface within the robot's height is an obstacle.
+      for (int k = top + 1; k < g.dims.z() && z_of(k) <= surface_z + params.clearance_m; ++k) {
+        const size_t i = grid.index({x, y, k});
+        band[cell] += grid.state(i) == VoxelState::occupied;
+        wall[cell] |= grid.state(i) == VoxelState::occupied &&
+                      voxel_classes[i] == std::uint8_t(SegClass::wall);
+      }
+      if (band[cell] > 0) kind[cell] = CellKind::obstacle;
+    }
+  }
+  // Depth noise leaves single occupied voxels above the floor: an obstacle cell resting on a
+  // surface with one such voxel, no wall voxel and no obstacle beside it is taken for noise.
+  std::vector<CellKind> filtered = kind;
+  for (int y = 0; y < g.dims.y(); ++y) {
+    for (int x = 0; x < g.dims.x(); ++x) {
+      const size_t cell = size_t(y) * g.dims.x() + x;
+      if (kind[cell] != CellKind::obstacle || band[cell] != 1 || wall[cell] ||
+          walk[cell] == CellKind::unknown) {
+        continue;
+      }
+      bool alone = true;
+      for (int dy = -1; dy <= 1 && alone; ++dy) {
+        for (int dx = -1; dx <= 1 && alone; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if ((dx || dy) && nx >= 0 && ny >= 0 && nx < g.dims.x() && ny < g.dims.y()) {
+            alone = kind[size_t(ny) * g.dims.x() + nx] != CellKind::obstacle;
+          }
+        }
+      }
+      if (alone) filtered[cell] = walk[cell];
+    }
+  }
+  return TraversabilityMap(spec, std::move(filtered), std::move(surface), params);
+}
+
+Eigen::Vector2i TraversabilityMap::cell_of(const Eigen::Vector2d& p_m) const {
+  const Eigen::Vector2d v = (p_m - spec_.origin_m) / spec_.resolution_m;
+  return {int(std::floor(v.x())), int(std::floor(v.y()))};
+}
+
+Eigen::Vector2d TraversabilityMap::centre_of(const Eigen::Vector2i& cell) const {
+  return spec_.origin_m + spec_.resolution_m * (cell.cast<double>().array() + 0.5).matrix();
+}
+
+bool TraversabilityMap::free_at(const Eigen::Vector2d& p_m) const {
+  const Eigen::Vector2i c = cell_of(p_m);
+  return contains(c) && free(index(c));
+}
+
+CellKind TraversabilityMap::kind_at(const Eigen::Vector2d& p_m) const {
+  const Eigen::Vector2i c = cell_of(p_m);
+  return contains(c) ? kind_[index(c)] : CellKind::unknown;
+}
+
+bool TraversabilityMap::step_ok(size_t a, size_t b) const {
+  return std::abs(surface_z_[a] - surface_z_[b]) <= params_.max_step_m;
+}
+
+bool TraversabilityMap::segment_free(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const {
+  const double length = (b_m - a_m).norm();
+  const int n = std::max(1, int(std::ceil(length / (0.25 * spec_.resolution_m))));
+  size_t previous = std::numeric_limits<size_t>::max();
+  for (int s = 0; s <= n; ++s) {
+    const Eigen::Vector2i c = cell_of(a_m + (b_m - a_m) * (double(s) / n));
+    if (!contains(c)) return false;
+    const size_t i = index(c);
+    if (blocked_[i]) return false;
+    if (previous != std::numeric_limits<size_t>::max() && i != previous && !step_ok(previous, i)) {
+      return false;
+    }
+    previous = i;
+  }
+  return true;
+}
+
+double TraversabilityMap::shortest_path_m(const Eigen::Vector2d& a_m,
+                                          const Eigen::Vector2d& b_m) const {
+  const Eigen::Vector2i a = cell_of(a_m), b = cell_of(b_m);
+  if (!contains(a) || !contains(b) || blocked_[index(a)] || blocked_[index(b)]) return -1.0;
+  std::vector<double> dist(spec_.cell_count(), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  const size_t start = index(a), target = index(b);
+  dist[start] = 0.0;
+  queue.push({0.0, start});
+  const int nx = spec_.dims.x();
+  while (!queue.empty()) {
+    const auto [d, i] = queue.top();
+    queue.pop();
+    if (d > dist[i]) continue;
+    if (i == target) return d;
+    const int x = int(i % size_t(nx)), y = int(i / size_t(nx));
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const Eigen::Vector2i c(x + dx, y + dy);
+        if (!contains(c)) continue;
+        const size_t j = index(c);
+        if (blocked_[j] || !step_ok(i, j)) continue;
+        // No cutting corners: a diagonal move needs both cells beside it.
+        if (dx != 0 && dy != 0 && (blocked_[index({x + dx, y})] || blocked_[index({x, y + dy})])) {
+          continue;
+        }
+        const double nd = d + spec_.resolution_m * (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0);
+        if (nd < dist[j]) {
+          dist[j] = nd;
+          queue.push({nd, j});
+        }
+      }
+    }
+  }
+  return -1.0;
+}
+
+std::vector<std::uint8_t> TraversabilityMap::reachable_from(const Eigen::Vector2d& p_m) const {
+  std::vector<std::uint8_t> reached(spec_.cell_count(), 0);
+  const Eigen::Vector2i a = cell_of(p_m);
+  if (!contains(a) || blocked_[index(a)]) return reached;
+  std::deque<size_t> queue{index(a)};
+  reached[index(a)] = 1;
+  const int nx = spec_.dims.x();
+  while (!queue.empty()) {
+    const size_t i = queue.front();
+    queue.pop_front();
+    const int x = int(i % size_t(nx)), y = int(i / size_t(nx));
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Eigen::Vector2i c(x + dx, y + dy);
+        if ((dx == 0 && dy == 0) || !contains(c)) continue;
+        const size_t j = index(c);
+        if (reached[j] || blocked_[j] || !step_ok(i, j)) continue;
+        if (dx != 0 && dy != 0 && (blocked_[index({x + dx, y})] || blocked_[index({x, y + dy})])) {
+          continue;
+        }
+        reached[j] = 1;
+        queue.push_back(j);
+      }
+    }
+  }
+  return reached;
+}
+
+bool TraversabilityMap::nearest_free(const Eigen::Vector2d& p_m, double max_distance_m,
+                                     Eigen::Vector2d& out_m) const {
+  const Eigen::Vector2i a = cell_of(p_m);
+  const int r = int(std::ceil(max_distance_m / spec_.resolution_m));
+  double best = std::numeric_limits<double>::infinity();
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const Eigen::Vector2i c(a.x() + dx, a.y() + dy);
+      if (!contains(c) || blocked_[index(c)]) continue;
+      const double d = (centre_of(c) - p_m).norm();
+      if (d <= max_distance_m && d < best) best = d, out_m = centre_of(c);
+    }
+  }
+  return std::isfinite(best);
+}
+
+}  // namespace rescue

@@ -1,0 +1,99 @@
+#pragma once
+// A 2.5D view of the maps for a ground robot: per floor cell the height of the surface the
+// robot would stand on, what that surface is, and whether the robot's footprint fits there.
+// Built from the metric and semantic maps (what the robot knows) or from the arena's truth (the
+// yardstick), then used for the topological map's edge checks and shortest paths.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mapping/occupancy_grid.hpp"
+
+namespace rescue {
+
+enum class CellKind : std::uint8_t { unknown, floor, inclined_ramp, flat_ramp, obstacle };
+
+struct TraversabilityParams {
+  double robot_radius_m = 0.25;   // obstacles are inflated by it (P3-AT half width 0.2 m + 5 cm)
+  double unknown_radius_m = 0.0;  // unknown cells are inflated by it (0: the cell alone)
+  // Largest height change between neighbouring cells: one voxel layer of the 0.1 m grid (a
+  // ramp's surface climbs in steps of one layer), while a platform's edge (0.339 m) is three.
+  double max_step_m = 0.12;
+  double clearance_m = 0.5;    // an obstacle within this height above the surface blocks
+  double max_surface_m = 0.6;  // surfaces above this (wall tops) are not walked on
+};
+
+// Cells of `resolution_m` over x, y from `origin_m` (world frame, corner of cell 0).
+struct CellSpec {
+  Eigen::Vector2d origin_m = Eigen::Vector2d::Zero();
+  double resolution_m = 0.1;
+  Eigen::Vector2i dims = Eigen::Vector2i::Zero();
+  size_t cell_count() const { return size_t(dims.x()) * size_t(dims.y()); }
+};
+
+class TraversabilityMap {
+ public:
+  // `kind` and `surface_z_m` per cell, x fastest; computes the inflated blocked mask.
+  TraversabilityMap(const CellSpec& spec, std::vector<CellKind> kind,
+                    std::vector<float> surface_z_m, const TraversabilityParams& params);
+
+  // From the metric map's occupied voxels and their semantic classes (SegClass per voxel,
+  // kSegIgnore where none): the highest walkable voxel below max_surface_m is the surface; an
+  // occupied voxel up to clearance_m above it makes the cell an obstacle (unless it is a lone
+  // voxel of noise: one voxel, not a wall, no obstacle cell beside); a column with no walkable
+  // voxel is unknown, or an obstacle if it holds occupied voxels.
+  static TraversabilityMap from_maps(const OccupancyGrid& grid,
+                                     const std::vector<std::uint8_t>& voxel_classes,
+                                     const TraversabilityParams& params);
+
+  // Cells within radius_m of where the robot has driven (world x, y and the ground's z) are
+  // known to carry it: unknown ones among them become floor at the track's height. (The camera
+  // sees nothing nearer than 0.8 m, so the ground under the start and under the last stretch
+  // of a drive is never in view.)
+  void mark_driven(const std::vector<Eigen::Vector3d>& track_m, double radius_m);
+
+  const CellSpec& spec() const { return spec_; }
+  const TraversabilityParams& params() const { return params_; }
+  bool contains(const Eigen::Vector2i& cell) const {
+    return cell.x() >= 0 && cell.y() >= 0 && cell.x() < spec_.dims.x() && cell.y() < spec_.dims.y();
+  }
+  size_t index(const Eigen::Vector2i& cell) const {
+    return size_t(cell.y()) * size_t(spec_.dims.x()) + size_t(cell.x());
+  }
+  Eigen::Vector2i cell_of(const Eigen::Vector2d& p_m) const;
+  Eigen::Vector2d centre_of(const Eigen::Vector2i& cell) const;
+  CellKind kind(size_t i) const { return kind_[i]; }
+  float surface_z_m(size_t i) const { return surface_z_[i]; }
+  // The robot's centre may stand here: walkable, no obstacle within the robot's radius, no
+  // unknown cell within unknown_radius_m.
+  bool free(size_t i) const { return !blocked_[i]; }
+  bool free_at(const Eigen::Vector2d& p_m) const;
+  // The kind of surface under a point (unknown outside the map).
+  CellKind kind_at(const Eigen::Vector2d& p_m) const;
+
+  // True when the robot can drive straight from a to b: every cell the segment passes (sampled
+  // every quarter cell) is free and no two consecutive samples differ by more than max_step_m.
+  bool segment_free(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const;
+  // Length of the shortest 8-connected path between the cells of a and b over free cells with
+  // steps of at most max_step_m (Dijkstra); a negative value when there is none.
+  double shortest_path_m(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const;
+  // Free cells reachable from a point (as shortest_path_m moves), as a mask per cell.
+  std::vector<std::uint8_t> reachable_from(const Eigen::Vector2d& p_m) const;
+  // The free cell nearest a point (breadth-first over cells, up to max_distance_m); false if
+  // none.
+  bool nearest_free(const Eigen::Vector2d& p_m, double max_distance_m,
+                    Eigen::Vector2d& out_m) const;
+
+ private:
+  bool step_ok(size_t a, size_t b) const;
+  void inflate();  // blocked_ from kind_
+  CellSpec spec_;
+  TraversabilityParams params_;
+  std::vector<CellKind> kind_;
+  std::vector<float> surface_z_;
+  std::vector<std::uint8_t> blocked_;
+};
+
+}  // namespace rescue

@@ -1,0 +1,355 @@
+// The topological map: node rules on hand-built segments, edges against true walls on random
+// arenas, the spanning tree and Dijkstra against brute force, traversability paths, and the
+// navigator's controller.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "app/mission.hpp"
+#include "app/navigator.hpp"
+#include "app/truth_map.hpp"
+#include "mapping/topology.hpp"
+#include "perception/seg_dataset.hpp"
+#include "test_scenes.hpp"
+#include "world/arena_gen.hpp"
+#include "world/arena_model.hpp"
+
+namespace rescue {
+namespace {
+
+// Random connected graphs: a random tree plus extra edges, weights 0.1-5.
+std::vector<TopoEdge> random_graph(std::mt19937& rng, int n, int extra) {
+  std::uniform_real_distribution<double> weight(0.1, 5.0);
+  std::vector<TopoEdge> edges;
+  for (int i = 1; i < n; ++i) edges.push_back({int(rng() % unsigned(i)), i, weight(rng)});
+  for (int k = 0; k < extra; ++k) {
+    const int a = int(rng() % unsigned(n)), b = int(rng() % unsigned(n));
+    if (a != b) edges.push_back({a, b, weight(rng)});
+  }
+  return edges;
+}
+
+TEST(Topology, SpanningTreeWeightEqualsTheLightestOfAllSpanningTrees) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 3 + int(rng() % 4);  // 3-6 nodes, up to 13 edges: all subsets enumerable
+    const std::vector<TopoEdge> edges = random_graph(rng, n, int(rng() % 8));
+    double chosen = 0.0;
+    const std::vector<size_t> tree = minimum_spanning_forest(size_t(n), edges);
+    ASSERT_EQ(tree.size(), size_t(n - 1));
+    for (const size_t e : tree) chosen += edges[e].weight_m;
+    // Brute force: every subset of n - 1 edges that connects all nodes.
+    double best = std::numeric_limits<double>::infinity();
+    for (std::uint32_t mask = 0; mask < (1u << edges.size()); ++mask) {
+      if (std::popcount(mask) != n - 1) continue;
+      std::vector<int> parent(static_cast<size_t>(n));
+      for (int i = 0; i < n; ++i) parent[size_t(i)] = i;
+      const auto root = [&](int i) {
+        while (parent[size_t(i)] != i) i = parent[size_t(i)];
+        return i;
+      };
+      double w = 0.0;
+      int joins = 0;
+      for (size_t e = 0; e < edges.size(); ++e) {
+        if (!(mask >> e & 1u)) continue;
+        const int a = root(edges[e].a), b = root(edges[e].b);
+        if (a != b) parent[size_t(a)] = b, ++joins;
+        w += edges[e].weight_m;
+      }
+      if (joins == n - 1) best = std::min(best, w);
+    }
+    EXPECT_NEAR(chosen, best, 1e-9) << "trial " << trial;
+  }
+}
+
+TEST(Topology, DijkstraEqualsFloydWarshall) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int n = 2 + int(rng() % 12);
+    std::vector<TopoEdge> edges = random_graph(rng, n, int(rng() % 20));
+    if (trial % 5 == 0 && edges.size() > 1) edges.erase(edges.begin());  // sometimes split
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<std::vector<double>> d(size_t(n), std::vector<double>(size_t(n), inf));
+    for (int i = 0; i < n; ++i) d[size_t(i)][size_t(i)] = 0.0;
+    for (const TopoEdge& e : edges) {
+      double& w = d[size_t(e.a)][size_t(e.b)];
+      w = std::min(w, e.weight_m);
+      d[size_t(e.b)][size_t(e.a)] = w;
+    }
+    for (int k = 0; k < n; ++k)
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          d[size_t(i)][size_t(j)] =
+              std::min(d[size_t(i)][size_t(j)], d[size_t(i)][size_t(k)] + d[size_t(k)][size_t(j)]);
+    const int from = int(rng() % unsigned(n)), to = int(rng() % unsigned(n));
+    double length = -1.0;
+    const std::vector<int> path = shortest_path(size_t(n), edges, from, to, &length);
+    if (!std::isfinite(d[size_t(from)][size_t(to)])) {
+      EXPECT_TRUE(path.empty());
+      continue;
+    }
+    ASSERT_FALSE(path.empty());
+    EXPECT_EQ(path.front(), from);
+    EXPECT_EQ(path.back(), to);
+    EXPECT_NEAR(length, d[size_t(from)][size_t(to)], 1e-9);
+  }
+}
+
+// A 6 x 4 m grid at 0.1 m with hand-placed surfaces: the floor everywhere, an inclined ramp
+// rising along +x over x 2.0-3.2 (y 0.4-1.6), a 2.4 m flat ramp (x 3.2-5.6, y 0.4-1.6) at its
+// top, and a 1.2 m flat ramp (x 1.0-2.2, y 2.6-3.6).
+struct HandScene {
+  OccupancyGrid grid;
+  std::vector<std::uint8_t> classes;
+};
+
+HandScene hand_scene() {
+  const GridSpec spec =
+      OccupancyGrid::spec_for_box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(6, 4, 1.0), 0.1, 0.0);
+  HandScene s{OccupancyGrid(spec, OccupancyParams{}),
+              std::vector<std::uint8_t>(spec.voxel_count(), kSegIgnore)};
+  InsertParams params;
+  params.max_range_m = 10.0;
+  params.surface_margin_m = 0.0;
+  for (int y = 0; y < spec.dims.y(); ++y) {
+    for (int x = 0; x < spec.dims.x(); ++x) {
+      const Eigen::Vector3d c = s.grid.centre_of({x, y, 0});
+      double z = 0.0;
+      SegClass cls = SegClass::floor;
+      const bool band = c.y() > 0.4 && c.y() < 1.6;
+      if (band && c.x() > 2.0 && c.x() < 3.2)
+        z = 0.3 * (c.x() - 2.0) / 1.2, cls = SegClass::inclined_ramp;
+      if (band && c.x() > 3.2 && c.x() < 5.6) z = 0.3, cls = SegClass::flat_ramp;
+      if (c.x() > 1.0 && c.x() < 2.2 && c.y() > 2.6 && c.y() < 3.6)
+        z = 0.3, cls = SegClass::flat_ramp;
+      const Eigen::Vector3f p(float(c.x()), float(c.y()), float(z));
+      for (int k = 0; k < 3; ++k)
+        s.grid.insert_points({p}, Eigen::Vector3d(c.x(), c.y(), 0.9), params);
+      s.classes[s.grid.index(s.grid.key_of(p.cast<double>()))] = std::uint8_t(cls);
+    }
+  }
+  return s;
+}
+
+TEST(Topology, NodeRulesOnHandBuiltSegments) {
+  const HandScene s = hand_scene();
+  const std::vector<Segment> segments = find_segments(s.grid, s.classes);
+  int inclined = 0, flat = 0;
+  for (const Segment& seg : segments) {
+    if (seg.seg_class == int(SegClass::inclined_ramp)) {
+      ++inclined;
+      EXPECT_NEAR(seg.downhill.x(), -1.0, 0.05);  // the ramp falls towards -x
+      EXPECT_NEAR(seg.bottom_edge_m.x(), 2.0, 0.06);
+    }
+    flat += seg.seg_class == int(SegClass::flat_ramp);
+  }
+  EXPECT_EQ(inclined, 1);
+  EXPECT_EQ(flat, 2);
+  const TraversabilityMap map =
+      TraversabilityMap::from_maps(s.grid, s.classes, TraversabilityParams{});
+  TopologyParams params;
+  const Topology topo =
+      build_topology(segments, map, std::vector<std::uint8_t>(map.spec().cell_count(), 0),
+                     Eigen::Vector2d(0.6, 3.0), params);
+  int ramp_nodes = 0, long_flat = 0, short_flat = 0, floor_nodes = 0;
+  for (const TopoNode& n : topo.nodes) {
+    if (n.seg_class == int(SegClass::inclined_ramp)) {
+      ++ramp_nodes;
+      // On the floor, the stated offset beyond the bottom edge.
+      EXPECT_NEAR(n.position_m.x(), 2.0 - params.ramp_node_offset_m, 0.1);
+      EXPECT_NEAR(n.position_m.z(), 0.0, 1e-9);
+    }
+    if (n.seg_class == int(SegClass::flat_ramp))
+      (n.position_m.x() > 3.0 ? long_flat : short_flat)++;
+    floor_nodes += n.seg_class == int(SegClass::floor);
+  }
+  EXPECT_EQ(ramp_nodes, 1);
+  EXPECT_EQ(long_flat, 2);   // 2.4 m: one node per half
+  EXPECT_EQ(short_flat, 1);  // 1.2 m: one node
+  // Every reachable floor cell is covered, with no more floor nodes than a plain greedy cover
+  // (every lattice candidate's gain recomputed each round) needs after the ramp nodes.
+  EXPECT_GT(topo.floor_cells, 1000u);
+  EXPECT_EQ(topo.floor_cells_covered, topo.floor_cells);
+  const std::vector<std::uint8_t> reachable = map.reachable_from({0.6, 3.0});
+  std::vector<std::uint8_t> covered(reachable.size(), 0);
+  const auto sees = [&](const Eigen::Vector2d& p, size_t i) {
+    const Eigen::Vector2d c =
+        map.centre_of({int(i % size_t(map.spec().dims.x())), int(i / size_t(map.spec().dims.x()))});
+    return reachable[i] && map.kind(i) == CellKind::floor &&
+           (c - p).norm() <= params.floor_cover_radius_m && map.segment_free(p, c);
+  };
+  for (const TopoNode& n : topo.nodes) {
+    if (n.seg_class == int(SegClass::floor)) continue;
+    for (size_t i = 0; i < covered.size(); ++i) covered[i] |= sees(n.position_m.head<2>(), i);
+  }
+  int plain = 0;
+  for (;;) {
+    size_t best_gain = 0;
+    Eigen::Vector2d best;
+    for (int y = 0; y < map.spec().dims.y(); y += 2) {
+      for (int x = 0; x < map.spec().dims.x(); x += 2) {
+        const size_t k = map.index({x, y});
+        if (!reachable[k] || map.kind(k) != CellKind::floor) continue;
+        size_t gain = 0;
+        for (size_t i = 0; i < covered.size(); ++i)
+          gain += !covered[i] && sees(map.centre_of({x, y}), i);
+        if (gain > best_gain) best_gain = gain, best = map.centre_of({x, y});
+      }
+    }
+    if (best_gain == 0) break;
+    for (size_t i = 0; i < covered.size(); ++i) covered[i] |= sees(best, i);
+    ++plain;
+  }
+  for (size_t i = 0; i < covered.size(); ++i)
+    plain += reachable[i] && map.kind(i) == CellKind::floor && !covered[i];
+  EXPECT_LE(floor_nodes, plain);
+  // The spanning tree joins everything but the short flat ramp, which no ramp reaches; the
+  // long one is joined through the inclined ramp's node.
+  EXPECT_EQ(topo.edges.size(), topo.nodes.size() - 2);
+}
+
+TEST(Topology, NoEdgeCrossesAWallOnRandomArenas) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    ArenaGenOptions gen;
+    gen.seed = 7000 + seed;
+    const ArenaModel model = compile_arena(generate_arena(gen));
+    CellSpec spec;
+    spec.origin_m = Eigen::Vector2d(-0.1, -0.1);
+    spec.dims = Eigen::Vector2i(int(std::ceil((model.arena.size_m.x() + 0.2) / 0.1)),
+                                int(std::ceil((model.arena.size_m.y() + 0.2) / 0.1)));
+    const TraversabilityMap truth = true_traversability(model, spec, TraversabilityParams{});
+    // The wall test sees the true obstacles' cells (walls among them); the footprint test the
+    // true traversability.
+    std::vector<std::uint8_t> walls(spec.cell_count(), 0);
+    for (size_t i = 0; i < walls.size(); ++i) walls[i] = truth.kind(i) == CellKind::obstacle;
+    TopologyParams params;
+    params.keep_all_free_edges = seed % 2 == 0;
+    const Topology topo = build_topology({}, truth, walls, model.arena.robot.at_m, params);
+    ASSERT_GT(topo.nodes.size(), 3u) << "seed " << gen.seed;
+    for (const TopoEdge& e : topo.edges) {
+      EXPECT_FALSE(crosses_true_wall(model, topo.nodes[size_t(e.a)].position_m.head<2>(),
+                                     topo.nodes[size_t(e.b)].position_m.head<2>()))
+          << "seed " << gen.seed << " edge " << e.a << "-" << e.b;
+    }
+    EXPECT_EQ(topo.floor_cells_covered, topo.floor_cells) << "seed " << gen.seed;
+  }
+}
+
+// An open 4 x 3 m floor with a wall across x = 2, open above y = 2.2.
+TraversabilityMap wall_map() {
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(40, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int y = 0; y < 22; ++y) kind[size_t(y) * 40 + 20] = CellKind::obstacle;
+  return TraversabilityMap(spec, kind, std::vector<float>(spec.cell_count(), 0.0f),
+                           TraversabilityParams{});
+}
+
+TEST(Traversability, ShortestPathGoesRoundAWallAndStepsAreRefused) {
+  const TraversabilityMap map = wall_map();
+  EXPECT_FALSE(map.segment_free({1.0, 1.0}, {3.0, 1.0}));
+  const double d = map.shortest_path_m({1.0, 1.0}, {3.0, 1.0});
+  // Round the wall's end (x = 2.05, y = 2.2) kept 0.25 m away: about 2 x hypot(1, 1.5).
+  EXPECT_GT(d, 2 * std::hypot(1.0, 1.45));
+  EXPECT_LT(d, 2 * std::hypot(1.0, 1.45) * 1.1);
+  // A 0.3 m platform edge is not a step the robot takes; a 0.1 m voxel layer is.
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(30, 10);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 15; x < 30; ++x) z[size_t(y) * 30 + size_t(x)] = 0.3f;
+  const TraversabilityMap step(spec, std::vector<CellKind>(spec.cell_count(), CellKind::floor), z,
+                               TraversabilityParams{});
+  EXPECT_FALSE(step.segment_free({0.5, 0.5}, {2.5, 0.5}));
+  EXPECT_LT(step.shortest_path_m({0.5, 0.5}, {2.5, 0.5}), 0.0);
+  for (float& h : z) h = h > 0 ? 0.1f : 0.0f;
+  const TraversabilityMap layer(spec, std::vector<CellKind>(spec.cell_count(), CellKind::floor), z,
+                                TraversabilityParams{});
+  EXPECT_TRUE(layer.segment_free({0.5, 0.5}, {2.5, 0.5}));
+}
+
+// Integrates a unicycle under the navigator's commands; returns the end pose.
+Pose2 drive(Navigator& nav, Pose2 pose, double seconds, bool stuck = false) {
+  const double dt = 1.0 / 30.0;
+  for (double t = 0; t < seconds && !nav.done(); t += dt) {
+    const Twist u = nav.update(pose, t);
+    if (stuck) continue;
+    pose.yaw_rad = wrap_angle_rad(pose.yaw_rad + u.omega_radps * dt);
+    pose.x_m += u.v_mps * std::cos(pose.yaw_rad) * dt;
+    pose.y_m += u.v_mps * std::sin(pose.yaw_rad) * dt;
+  }
+  return pose;
+}
+
+Topology chain() {
+  Topology t;
+  t.nodes = {{{0.5, 0.5, 0}, 3, -1},
+             {{0.5, 2.6, 0}, 3, -1},
+             {{3.5, 2.6, 0}, 3, -1},
+             {{3.5, 0.5, 0}, 3, -1}};
+  t.edges = {{0, 1, 2.1}, {1, 2, 3.0}, {2, 3, 2.1}};
+  return t;
+}
+
+TEST(Navigator, DrivesNodeByNodeRoundTheWallToTheGoal) {
+  const ControllerParams controller;
+  Navigator nav(controller, NavigationOptions{}, chain(), wall_map(), {3.5, 0.8});
+  // Facing away from the first node: it must turn the short way and still get there.
+  const Pose2 end = drive(nav, {0.5, 0.4, 3.0}, 200.0);
+  ASSERT_TRUE(nav.done());
+  EXPECT_TRUE(nav.goal_reached()) << nav.end_reason();
+  EXPECT_LT(std::hypot(end.x_m - 3.5, end.y_m - 0.8), NavigationOptions{}.goal_tolerance_m + 1e-9);
+  EXPECT_EQ(nav.first_plan(), (std::vector<int>{0, 1, 2, 3}));
+}
+
+TEST(Navigator, ARobotThatCannotMoveEndsStuckInsteadOfHanging) {
+  NavigationOptions options;
+  options.max_tries = 2;
+  Navigator nav(ControllerParams{}, options, chain(), wall_map(), {3.5, 0.8});
+  drive(nav, {0.5, 0.5, 1.57}, 2000.0, true);
+  ASSERT_TRUE(nav.done());
+  EXPECT_FALSE(nav.goal_reached());
+  // The leg out of node 0 is given up; the chain has no other way, so the plan ends there.
+  EXPECT_EQ(nav.end_reason(), "goal_unreachable_on_graph");
+  EXPECT_EQ(nav.report()["legs_given_up"].get<int>(), 1);
+}
+
+TEST(Navigator, AGoalInsideAWallOrOutsideTheArenaIsReportedNotDrivenTo) {
+  NavigationOptions options;
+  options.goal_snap_m = 0.1;  // the wall's inflated band is 0.25 m each side
+  for (const Eigen::Vector2d& goal : std::vector<Eigen::Vector2d>{{2.05, 1.0}, {10.0, 10.0}}) {
+    Navigator nav(ControllerParams{}, options, chain(), wall_map(), goal);
+    drive(nav, {0.5, 0.5, 0.0}, 10.0);
+    ASSERT_TRUE(nav.done());
+    EXPECT_EQ(nav.end_reason(), "goal_not_free");
+  }
+}
+
+// The whole pipeline on the small arena: the mapping drive (odometry, noisy depth), the
+// semantic map, the topological map over them, and the drive from the start to the goal.
+TEST(Navigation, SmallArenaMissionReachesTheGoalOverItsOwnMaps) {
+  MissionOptions options;
+  options.arena_path = test::asset("arenas/small_6x4.yaml");
+  options.robot_path = test::asset("robots/p3at.yaml");
+  options.write_files = false;
+  const MissionResult result = run_mission(options);
+  ASSERT_TRUE(result.navigated);
+  const nlohmann::json& t = result.report["topology"];
+  const nlohmann::json& n = result.report["navigation"];
+  EXPECT_TRUE(result.goal_reached) << n.dump(2);
+  EXPECT_EQ(t["edges_crossing_walls"].get<int>(), 0);             // issue 5: must be 0
+  EXPECT_GE(t["nodes_by_class"]["inclined_ramp"].get<int>(), 2);  // one per ramp
+  EXPECT_GE(t["nodes_by_class"]["flat_ramp"].get<int>(), 2);      // the 2.4 m platform, split
+  EXPECT_EQ(t["floor_cells_covered"], t["floor_cells"]);
+  // Measured 1.07 (driven 5.64 m against the true shortest 5.30 m); the nodes' detours and the
+  // odometry's drift leave room.
+  EXPECT_LT(n["path_ratio"].get<double>(), 1.5);
+  EXPECT_GT(n["path_ratio"].get<double>(), 0.9);
+  EXPECT_GT(t["history"].size(), 1u);  // the graph grew during the drive
+}
+
+}  // namespace
+}  // namespace rescue
