@@ -25,7 +25,10 @@ TopologyBuild build_mission_topology(const OccupancyGrid& grid,
                       {},
                       0.0};
   build.map.mark_driven(track_m, options.track_radius_m);
-  const std::vector<std::uint8_t> walls = class_cells(grid, classes, int(SegClass::wall));
+  // Wall cells for the study's wall test: columns holding wall voxels that the traversability
+  // also calls obstacles (a lone wall-labelled voxel of noise is neither).
+  std::vector<std::uint8_t> walls = class_cells(grid, classes, int(SegClass::wall));
+  for (size_t i = 0; i < walls.size(); ++i) walls[i] &= build.map.kind(i) == CellKind::obstacle;
   const Eigen::Vector2d start = track_m.empty() ? Eigen::Vector2d(Eigen::Vector2d::Zero())
                                                 : Eigen::Vector2d(track_m.back().head<2>());
   build.topology = build_topology(build.segments, build.map, walls, start, options.graph);
