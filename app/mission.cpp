@@ -271,8 +271,7 @@ MissionResult run_mission(const MissionOptions& options) {
     if (topology && !topology->topology.nodes.empty()) {
       std::vector<int> path;
       for (const auto& n : navigation["planned_path"]) path.push_back(n.get<int>());
-      write_topology_exports(result.report_path.parent_path(), *topology, mapper->grid(),
-                             semantic->voxel_classes(mapper->grid()), path);
+      write_topology_exports(result.report_path.parent_path(), *topology, mapper->grid(), path);
     }
     write_file_atomic(result.report_path, r.dump(2) + "\n");
   }

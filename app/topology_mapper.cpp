@@ -20,7 +20,8 @@ TopologyBuild build_mission_topology(const OccupancyGrid& grid,
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::uint8_t> classes = voxel_classes;
   fill_unclassified(grid, classes);
-  TopologyBuild build{TraversabilityMap::from_maps(grid, classes, options.traversability),
+  TopologyBuild build{{},
+                      TraversabilityMap::from_maps(grid, classes, options.traversability),
                       find_segments(grid, classes),
                       {},
                       0.0};
@@ -32,6 +33,7 @@ TopologyBuild build_mission_topology(const OccupancyGrid& grid,
   const Eigen::Vector2d start = track_m.empty() ? Eigen::Vector2d(Eigen::Vector2d::Zero())
                                                 : Eigen::Vector2d(track_m.back().head<2>());
   build.topology = build_topology(build.segments, build.map, walls, start, options.graph);
+  build.voxel_classes = std::move(classes);
   build.build_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return build;
@@ -104,9 +106,8 @@ std::string graphml(const Topology& t) {
 }  // namespace
 
 void write_topology_exports(const std::filesystem::path& dir, const TopologyBuild& build,
-                            const OccupancyGrid& grid,
-                            const std::vector<std::uint8_t>& voxel_classes,
-                            const std::vector<int>& path) {
+                            const OccupancyGrid& grid, const std::vector<int>& path) {
+  const std::vector<std::uint8_t>& voxel_classes = build.voxel_classes;
   const Topology& t = build.topology;
   nlohmann::json nodes = nlohmann::json::array(), edges = nlohmann::json::array();
   for (size_t i = 0; i < t.nodes.size(); ++i) {

@@ -21,6 +21,7 @@ struct TopologyOptions {
 };
 
 struct TopologyBuild {
+  std::vector<std::uint8_t> voxel_classes;  // the semantic classes, unclassified voxels filled
   TraversabilityMap map;
   std::vector<Segment> segments;
   Topology topology;
@@ -41,11 +42,10 @@ TopologyBuild build_mission_topology(const OccupancyGrid& grid,
 nlohmann::json topology_report(const TopologyBuild& build, const ArenaModel& model,
                                const TraversabilityMap& truth);
 
-// topology.json (nodes with class and position, edges with weights), topology.graphml and
-// topology.png (the graph and `path` over the top-down semantic map, nodes coloured by class).
+// topology.json (nodes with class and position, edges with weights), topology.graphml,
+// topology.png (the graph and `path` over the top-down semantic map, nodes coloured by class)
+// and traversability.png.
 void write_topology_exports(const std::filesystem::path& dir, const TopologyBuild& build,
-                            const OccupancyGrid& grid,
-                            const std::vector<std::uint8_t>& voxel_classes,
-                            const std::vector<int>& path);
+                            const OccupancyGrid& grid, const std::vector<int>& path);
 
 }  // namespace rescue

@@ -9,13 +9,12 @@
 
 #include <Eigen/Dense>
 
+#include "engine/pose.hpp"
 #include "perception/seg_dataset.hpp"
 
 namespace rescue {
 
 namespace {
-
-constexpr double kRadToDeg = 57.29577951308232;
 
 // Union-find for Kruskal.
 struct Forest {
@@ -42,12 +41,8 @@ Segment describe(const OccupancyGrid& grid, const std::vector<size_t>& voxels, i
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> centres;
   centres.reserve(voxels.size());
-  const Eigen::Vector3i dims = grid.spec().dims;
   for (const size_t i : voxels) {
-    const Eigen::Vector3i key(int(i % size_t(dims.x())),
-                              int(i / size_t(dims.x()) % size_t(dims.y())),
-                              int(i / (size_t(dims.x()) * size_t(dims.y()))));
-    const Eigen::Vector3d c = grid.centre_of(key);
+    const Eigen::Vector3d c = grid.centre_of(grid.key_of_index(i));
     centres.push_back(c);
     s.min_m = s.min_m.cwiseMin(c);
     s.max_m = s.max_m.cwiseMax(c);
@@ -68,7 +63,7 @@ Segment describe(const OccupancyGrid& grid, const std::vector<size_t>& voxels, i
     const Eigen::Vector2d gradient(plane.x(), plane.y());
     if (gradient.norm() > 1e-6) {
       s.downhill = -gradient.normalized();
-      s.slope_deg = std::atan(gradient.norm()) * kRadToDeg;
+      s.slope_deg = rad_to_deg(std::atan(gradient.norm()));
     }
     double lowest = -1e300;
     for (const Eigen::Vector3d& p : centres) {
@@ -140,7 +135,6 @@ void fill_unclassified(const OccupancyGrid& grid, std::vector<std::uint8_t>& vox
 std::vector<Segment> find_segments(const OccupancyGrid& grid,
                                    const std::vector<std::uint8_t>& voxel_classes,
                                    size_t min_voxels) {
-  const Eigen::Vector3i dims = grid.spec().dims;
   std::vector<std::uint8_t> seen(voxel_classes.size(), 0);
   std::vector<Segment> segments;
   std::vector<size_t> voxels;
@@ -155,12 +149,11 @@ std::vector<Segment> find_segments(const OccupancyGrid& grid,
       const size_t i = queue.front();
       queue.pop_front();
       voxels.push_back(i);
-      const int x = int(i % size_t(dims.x())), y = int(i / size_t(dims.x()) % size_t(dims.y())),
-                z = int(i / (size_t(dims.x()) * size_t(dims.y())));
+      const Eigen::Vector3i key = grid.key_of_index(i);
       for (int dz = -1; dz <= 1; ++dz) {
         for (int dy = -1; dy <= 1; ++dy) {
           for (int dx = -1; dx <= 1; ++dx) {
-            const Eigen::Vector3i k(x + dx, y + dy, z + dz);
+            const Eigen::Vector3i k = key + Eigen::Vector3i(dx, dy, dz);
             if (!grid.contains(k)) continue;
             const size_t j = grid.index(k);
             if (seen[j] || voxel_classes[j] != cls || grid.state(j) != VoxelState::occupied)
