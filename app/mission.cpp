@@ -11,7 +11,6 @@
 #include "app/truth_map.hpp"
 #include "engine/atomic_file.hpp"
 #include "perception/instance_boxes.hpp"
-#include "perception/seg_dataset.hpp"
 #include "world/arena_file.hpp"
 
 #ifndef RESCUE_SOURCE_ASSETS
@@ -147,14 +146,10 @@ MissionResult run_mission(const MissionOptions& options) {
       next_history_s += options.topology.history_every_s;
       const TopologyBuild b = build_mission_topology(
           mapper->grid(), semantic->voxel_classes(mapper->grid()), track, options.topology);
-      nlohmann::json by_class = nlohmann::json::object();
-      for (const TopoNode& n : b.topology.nodes) {
-        by_class[seg_class_name(n.seg_class)] = by_class.value(seg_class_name(n.seg_class), 0) + 1;
-      }
       topology_history.push_back({{"time_s", frame.time_s},
                                   {"nodes", b.topology.nodes.size()},
                                   {"edges", b.topology.edges.size()},
-                                  {"nodes_by_class", by_class}});
+                                  {"nodes_by_class", nodes_by_class(b.topology)}});
     }
     if (mapper) {
       // The camera pose the robot believes: odometry (with IMU attitude) and the mount.

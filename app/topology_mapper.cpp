@@ -39,13 +39,27 @@ TopologyBuild build_mission_topology(const OccupancyGrid& grid,
   return build;
 }
 
+namespace {
+
+// How many of the items (anything with a seg_class) there are of each class, every class named.
+template <typename Items>
+nlohmann::json count_by_class(const Items& items) {
+  int counts[kSegClassCount] = {};
+  for (const auto& item : items) ++counts[item.seg_class];
+  nlohmann::json by_class = nlohmann::json::object();
+  for (int c = 0; c < kSegClassCount; ++c) by_class[seg_class_name(c)] = counts[c];
+  return by_class;
+}
+
+}  // namespace
+
+nlohmann::json nodes_by_class(const Topology& topology) {
+  return count_by_class(topology.nodes);
+}
+
 nlohmann::json topology_report(const TopologyBuild& build, const ArenaModel& model,
                                const TraversabilityMap& truth) {
   const Topology& t = build.topology;
-  nlohmann::json by_class = nlohmann::json::object();
-  for (int c = 0; c < kSegClassCount; ++c) by_class[seg_class_name(c)] = 0;
-  for (const TopoNode& n : t.nodes)
-    by_class[seg_class_name(n.seg_class)] = by_class[seg_class_name(n.seg_class)].get<int>() + 1;
   size_t crossing = 0, not_drivable = 0, off_truth = 0;
   for (const TopoEdge& e : t.edges) {
     const Eigen::Vector2d a = t.nodes[size_t(e.a)].position_m.head<2>();
@@ -54,18 +68,13 @@ nlohmann::json topology_report(const TopologyBuild& build, const ArenaModel& mod
     not_drivable += !truth.segment_free(a, b);
   }
   for (const TopoNode& n : t.nodes) off_truth += !truth.free_at(n.position_m.head<2>());
-  nlohmann::json segments = nlohmann::json::object();
-  for (int c = 0; c < kSegClassCount; ++c) segments[seg_class_name(c)] = 0;
-  for (const Segment& s : build.segments) {
-    segments[seg_class_name(s.seg_class)] = segments[seg_class_name(s.seg_class)].get<int>() + 1;
-  }
   return {{"nodes", t.nodes.size()},
-          {"nodes_by_class", by_class},
+          {"nodes_by_class", count_by_class(t.nodes)},
           {"edges", t.edges.size()},
           {"edges_crossing_walls", crossing},
           {"edges_not_drivable", not_drivable},
           {"nodes_off_truth", off_truth},
-          {"segments", segments},
+          {"segments", count_by_class(build.segments)},
           {"candidate_edges", t.candidate_edges},
           {"rejected_blocked", t.rejected_blocked},
           {"rejected_crossing_walls", t.rejected_crossing_walls},

@@ -35,6 +35,9 @@ TopologyBuild build_mission_topology(const OccupancyGrid& grid,
                                      const std::vector<Eigen::Vector3d>& track_m,
                                      const TopologyOptions& options);
 
+// Nodes per class ({"floor": 10, ...}, every class named).
+nlohmann::json nodes_by_class(const Topology& topology);
+
 // The report section `topology`: nodes, nodes_by_class, edges, edges_crossing_walls (counted
 // against the true walls), edges_not_drivable (straight drives the true traversability does
 // not allow), nodes_off_truth (nodes where the truth has no room for the robot), and how the
