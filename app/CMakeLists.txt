@@ -13,6 +13,7 @@ add_library(rescue_app
   semantic_mapper.cpp
   seg_dataset_cmd.cpp
   simulation.cpp
+  topology_cmd.cpp
   topology_mapper.cpp
   truth_map.cpp
 )

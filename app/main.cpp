@@ -11,6 +11,7 @@
 #include "app/mission.hpp"
 #include "app/seg_commands.hpp"
 #include "app/seg_dataset_cmd.hpp"
+#include "app/topology_cmd.hpp"
 #include "engine/log.hpp"
 #include "engine/yaml_fields.hpp"
 #include "mapping/occupancy_grid.hpp"
@@ -235,6 +236,29 @@ int main(int argc, char** argv) {
   CLI::App* check_cmd = app.add_subcommand("check", "Validate an arena file and summarise it");
   check_cmd->add_option("arena", check_path, "Arena file")->required();
 
+  TopologyCommandOptions topo_cmd_options;
+  std::vector<double> topo_goal;
+  CLI::App* topo_cmd = app.add_subcommand(
+      "topology", "Rebuild the topological map from a finished mission's maps and plan over it");
+  topo_cmd->add_option("from", topo_cmd_options.from, "A mission's output folder (OUT/<arena>)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  topo_cmd->add_option("--out", topo_cmd_options.out, "Exports folder (default: FROM/rebuilt)");
+  topo_cmd->add_option("--goal", topo_goal, "Goal x y (m; default: the mission's goal)")
+      ->expected(2);
+  topo_cmd->add_flag("--all-free-edges", topo_cmd_options.topology.graph.keep_all_free_edges,
+                     "Plan over every collision-free edge instead of the spanning tree");
+  topo_cmd
+      ->add_option("--cover-radius", topo_cmd_options.topology.graph.floor_cover_radius_m,
+                   "Every reachable floor cell lies within this of a node (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  topo_cmd
+      ->add_option("--robot-radius", topo_cmd_options.topology.traversability.robot_radius_m,
+                   "Obstacles and drops are inflated by this (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -315,6 +339,11 @@ int main(int argc, char** argv) {
     if (*bench_seg_cmd) {
       run_bench_seg(bench_seg_repeats);
       return 0;
+    }
+    if (*topo_cmd) {
+      if (topo_goal.size() == 2)
+        topo_cmd_options.goal_m = Eigen::Vector2d(topo_goal[0], topo_goal[1]);
+      return run_topology_command(topo_cmd_options);
     }
     if (*check_cmd) {
       const Arena arena = load_arena_file(check_path);

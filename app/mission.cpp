@@ -179,9 +179,11 @@ MissionResult run_mission(const MissionOptions& options) {
     const Pose2 start = sim.steering_pose();
     track.push_back(ground_point());
     topology = build_mission_topology(mapper->grid(), classes, track, options.topology);
-    // The yardstick: the shortest path the true arena allows, from the true start.
-    truth_map.emplace(
-        true_traversability(sim.model(), topology->map.spec(), options.topology.traversability));
+    // The yardstick: the shortest path the true arena allows the robot's body (no margin),
+    // from the true start.
+    TraversabilityParams body = options.topology.traversability;
+    body.robot_radius_m = body.body_radius_m;
+    truth_map.emplace(true_traversability(sim.model(), topology->map.spec(), body));
     const TraversabilityMap& truth = *truth_map;
     const Pose2 true_start = sim.robot().pose2();
     const double shortest_m = truth.shortest_path_m({true_start.x_m, true_start.y_m}, arena.goal_m);

@@ -23,7 +23,7 @@ int Navigator::nearest_node(const Eigen::Vector2d& p, bool need_free_segment) co
     const Eigen::Vector2d q = topo_.nodes[i].position_m.head<2>();
     const double d = (q - p).norm();
     if (d < best_any_d) best_any_d = d, best_any = int(i);
-    if (d < best_d && map_.segment_free(p, q)) best_d = d, best = int(i);
+    if (d < best_d && map_.segment_drivable(p, q)) best_d = d, best = int(i);
   }
   return best >= 0 || need_free_segment ? best : best_any;
 }

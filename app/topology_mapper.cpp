@@ -1,7 +1,9 @@
 #include "app/topology_mapper.hpp"
 
 #include <chrono>
+#include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 
@@ -24,7 +26,8 @@ TopologyBuild build_mission_topology(const OccupancyGrid& grid,
                       TraversabilityMap::from_maps(grid, classes, options.traversability),
                       find_segments(grid, classes),
                       {},
-                      0.0};
+                      0.0,
+                      track_m};
   build.map.mark_driven(track_m, options.track_radius_m);
   // Wall cells for the study's wall test: columns holding wall voxels that the traversability
   // also calls obstacles (a lone wall-labelled voxel of noise is neither).
@@ -60,24 +63,27 @@ nlohmann::json nodes_by_class(const Topology& topology) {
 nlohmann::json topology_report(const TopologyBuild& build, const ArenaModel& model,
                                const TraversabilityMap& truth) {
   const Topology& t = build.topology;
-  size_t crossing = 0, not_drivable = 0, off_truth = 0;
+  size_t crossing = 0, off_truth = 0;
+  nlohmann::json not_drivable = nlohmann::json::array();  // node pairs, for looking them up
   for (const TopoEdge& e : t.edges) {
     const Eigen::Vector2d a = t.nodes[size_t(e.a)].position_m.head<2>();
     const Eigen::Vector2d b = t.nodes[size_t(e.b)].position_m.head<2>();
     crossing += crosses_true_wall(model, a, b);
-    not_drivable += !truth.segment_free(a, b);
+    if (!truth.segment_drivable(a, b)) not_drivable.push_back({e.a, e.b});
   }
   for (const TopoNode& n : t.nodes) off_truth += !truth.free_at(n.position_m.head<2>());
   return {{"nodes", t.nodes.size()},
           {"nodes_by_class", count_by_class(t.nodes)},
           {"edges", t.edges.size()},
           {"edges_crossing_walls", crossing},
-          {"edges_not_drivable", not_drivable},
+          {"edges_not_drivable", not_drivable.size()},
+          {"edges_not_drivable_list", not_drivable},
           {"nodes_off_truth", off_truth},
           {"segments", count_by_class(build.segments)},
           {"candidate_edges", t.candidate_edges},
           {"rejected_blocked", t.rejected_blocked},
           {"rejected_crossing_walls", t.rejected_crossing_walls},
+          {"kept_near_walls", t.kept_near_walls},
           {"mst_reruns", t.mst_reruns},
           {"floor_cells", t.floor_cells},
           {"floor_cells_covered", t.floor_cells_covered},
@@ -114,6 +120,46 @@ std::string graphml(const Topology& t) {
 
 }  // namespace
 
+namespace {
+constexpr std::string_view kClassesMagic = "rescue-classes/1\n";
+}  // namespace
+
+void save_voxel_classes(const std::filesystem::path& path,
+                        const std::vector<std::uint8_t>& classes) {
+  std::string bytes(kClassesMagic);
+  for (int k = 0; k < 8; ++k)
+    bytes.push_back(char((std::uint64_t(classes.size()) >> (8 * k)) & 0xff));
+  bytes.append(reinterpret_cast<const char*>(classes.data()), classes.size());
+  write_file_atomic(path, bytes);
+}
+
+std::vector<std::uint8_t> load_voxel_classes(const std::filesystem::path& path,
+                                             size_t voxel_count) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot open the classes file");
+  std::string magic(kClassesMagic.size(), '\0');
+  unsigned char count_bytes[8] = {};
+  in.read(magic.data(), std::streamsize(magic.size()));
+  in.read(reinterpret_cast<char*>(count_bytes), 8);
+  if (!in || magic != kClassesMagic) {
+    throw std::runtime_error(path.string() +
+                             ": not a classes file (expected \"rescue-classes/1\")");
+  }
+  std::uint64_t count = 0;
+  for (int k = 0; k < 8; ++k) count |= std::uint64_t(count_bytes[k]) << (8 * k);
+  if (count != voxel_count) {
+    throw std::runtime_error(path.string() + ": holds " + std::to_string(count) +
+                             " voxels, the grid " + std::to_string(voxel_count));
+  }
+  std::vector<std::uint8_t> classes(voxel_count);
+  in.read(reinterpret_cast<char*>(classes.data()), std::streamsize(voxel_count));
+  if (in.gcount() != std::streamsize(voxel_count) || in.peek() != EOF) {
+    throw std::runtime_error(path.string() + ": truncated or too long for " +
+                             std::to_string(voxel_count) + " voxels");
+  }
+  return classes;
+}
+
 void write_topology_exports(const std::filesystem::path& dir, const TopologyBuild& build,
                             const OccupancyGrid& grid, const std::vector<int>& path) {
   const std::vector<std::uint8_t>& voxel_classes = build.voxel_classes;
@@ -127,9 +173,14 @@ void write_topology_exports(const std::filesystem::path& dir, const TopologyBuil
   }
   for (const TopoEdge& e : t.edges)
     edges.push_back({{"a", e.a}, {"b", e.b}, {"weight_m", e.weight_m}});
+  nlohmann::json track = nlohmann::json::array();
+  for (const Eigen::Vector3d& p : build.track_m) track.push_back({p.x(), p.y(), p.z()});
   write_file_atomic(
       dir / "topology.json",
-      nlohmann::json{{"nodes", nodes}, {"edges", edges}, {"path", path}}.dump(2) + "\n");
+      nlohmann::json{{"nodes", nodes}, {"edges", edges}, {"path", path}, {"track_m", track}}.dump(
+          2) +
+          "\n");
+  save_voxel_classes(dir / "semantic_classes.bin", voxel_classes);
   write_file_atomic(dir / "topology.graphml", graphml(t));
 
   // The picture: the top-down semantic map (as semantic_map_top.png), edges, path, nodes.

@@ -26,6 +26,7 @@ struct TopologyBuild {
   std::vector<Segment> segments;
   Topology topology;
   double build_ms = 0.0;
+  std::vector<Eigen::Vector3d> track_m;  // the track it was built with
 };
 
 // Builds the graph over the maps as they are; track_m is where the robot has driven (world x, y
@@ -45,7 +46,16 @@ nlohmann::json nodes_by_class(const Topology& topology);
 nlohmann::json topology_report(const TopologyBuild& build, const ArenaModel& model,
                                const TraversabilityMap& truth);
 
-// topology.json (nodes with class and position, edges with weights), topology.graphml,
+// The classes file beside a mission's metric_map.grid (semantic_classes.bin: the text
+// "rescue-classes/1\n", the voxel count as 8 little-endian bytes, then one SegClass or 255 per
+// voxel), so that `rescue topology` can rebuild the graph from a finished mission's maps.
+void save_voxel_classes(const std::filesystem::path& path,
+                        const std::vector<std::uint8_t>& classes);
+// Throws std::runtime_error naming the file for a missing, foreign or truncated one, or one
+// whose voxel count differs from `voxel_count`.
+std::vector<std::uint8_t> load_voxel_classes(const std::filesystem::path& path, size_t voxel_count);
+
+// topology.json (nodes with class and position, edges with weights, the track), topology.graphml,
 // topology.png (the graph and `path` over the top-down semantic map, nodes coloured by class)
 // and traversability.png.
 void write_topology_exports(const std::filesystem::path& dir, const TopologyBuild& build,

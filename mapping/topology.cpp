@@ -23,6 +23,10 @@ struct Forest {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   }
+  size_t add() {
+    parent.push_back(parent.size());
+    return parent.size() - 1;
+  }
   bool join(size_t a, size_t b) {
     a = root(a), b = root(b);
     if (a == b) return false;
@@ -377,10 +381,11 @@ Topology build_topology(const std::vector<Segment>& segments, const Traversabili
   // into several groups, a candidate seen from two groups joins them (a corridor's corner), up
   // to 64 of them.
   const auto joinable = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a - b).norm() <= params.max_edge_m && map.segment_free(a, b);
+    return (a - b).norm() <= params.max_edge_m && map.segment_drivable(a, b);
   };
   const auto at = [&](size_t i) -> Eigen::Vector2d { return topo.nodes[i].position_m.head<2>(); };
-  Forest groups(topo.nodes.size() + 64);  // room for the connectors added below
+  Forest groups(topo.nodes.size());              // grown with the connectors added below
+  std::vector<std::pair<size_t, size_t>> links;  // connectors' joins: always candidate edges
   for (size_t i = 0; i < topo.nodes.size(); ++i) {
     for (size_t j = i + 1; j < topo.nodes.size(); ++j) {
       if (joinable(at(i), at(j))) groups.join(i, j);
@@ -405,12 +410,77 @@ Topology build_topology(const std::vector<Segment>& segments, const Traversabili
       if (distinct > best_groups) best_groups = distinct, best = k;
     }
     if (best == candidates.size()) break;
-    const size_t added = topo.nodes.size();
+    const size_t added = groups.add();
     topo.nodes.push_back(make_node(map, candidates[best].at, int(SegClass::floor), -1));
     ++topo.connector_nodes;
-    for (const size_t i : sees[best]) groups.join(i, added);
+    for (const size_t i : sees[best]) groups.join(i, added), links.push_back({i, added});
     for (size_t k = 0; k < candidates.size(); ++k) {
       if (joinable(candidates[k].at, at(added))) sees[k].push_back(added);
+    }
+  }
+
+  // Groups the free cells still join but no straight drive between nodes does (a bend in a
+  // narrow passage): nodes along the cells' shortest path from the start's group to the
+  // nearest other group, each as far along it as a straight drive from the one before reaches.
+  if (!topo.nodes.empty()) {
+    size_t home = 0;
+    for (size_t i = 1; i < topo.nodes.size(); ++i) {
+      if ((at(i) - from).norm() < (at(home) - from).norm()) home = i;
+    }
+    const auto cell_index = [&](const Eigen::Vector2d& p) { return map.index(map.cell_of(p)); };
+    const auto cell_centre = [&](size_t c) {
+      return map.centre_of({int(c % size_t(nx)), int(c / size_t(nx))});
+    };
+    std::vector<std::uint8_t> given_up(topo.nodes.size(), 0);
+    for (int round = 0; round < 256; ++round) {
+      std::vector<size_t> sources;
+      std::vector<std::uint8_t> target(map.spec().cell_count(), 0);
+      std::vector<int> node_of(map.spec().cell_count(), -1);
+      for (size_t i = 0; i < topo.nodes.size(); ++i) {
+        if (!map.free_at(at(i))) continue;
+        const size_t c = cell_index(at(i));
+        const bool mine = groups.root(i) == groups.root(home);
+        if (!mine && given_up[i]) continue;
+        node_of[c] = int(i);
+        if (mine)
+          sources.push_back(c);
+        else
+          target[c] = 1;
+      }
+      const std::vector<size_t> path = map.path_between(sources, target);
+      if (path.empty()) break;
+      size_t previous = size_t(node_of[path.front()]);
+      const size_t goal = size_t(node_of[path.back()]);
+      size_t k = 0;
+      bool joined = true;
+      while (!joinable(at(previous), at(goal))) {
+        size_t best = k;
+        for (size_t m = k + 1; m + 1 < path.size(); ++m) {
+          const Eigen::Vector2d q = cell_centre(path[m]);
+          if ((q - at(previous)).norm() > params.max_edge_m) break;
+          if (joinable(at(previous), q)) best = m;
+        }
+        if (best == k) {
+          joined = false;
+          break;
+        }
+        const Eigen::Vector2d q = cell_centre(path[best]);
+        const CellKind kind = map.kind_at(q);
+        const int cls = kind == CellKind::inclined_ramp ? int(SegClass::inclined_ramp)
+                        : kind == CellKind::flat_ramp   ? int(SegClass::flat_ramp)
+                                                        : int(SegClass::floor);
+        const size_t added = groups.add();
+        topo.nodes.push_back(make_node(map, q, cls, -1));
+        given_up.push_back(0);
+        ++topo.connector_nodes;
+        groups.join(previous, added), links.push_back({previous, added});
+        previous = added, k = best;
+      }
+      if (joined) {
+        groups.join(previous, goal), links.push_back({previous, goal});
+      } else {
+        given_up[goal] = 1;
+      }
     }
   }
 
@@ -428,46 +498,64 @@ Topology build_topology(const std::vector<Segment>& segments, const Traversabili
     }
     std::sort(near.begin(), near.end());
     // Ramp and platform nodes are few and are where the floor meets the raised surfaces: they
-    // try every node in reach, floor nodes their nearest few.
+    // try every node in reach, floor nodes their nearest few they can drive to.
     const bool raised = topo.nodes[i].seg_class != int(SegClass::floor);
-    if (!raised && near.size() > size_t(params.neighbours)) near.resize(size_t(params.neighbours));
+    int found = 0;
     for (const auto& [d, j] : near) {
-      if (linked[i][j]) continue;
-      linked[i][j] = linked[j][i] = 1;
+      if (!raised && found >= params.neighbours) break;
+      if (linked[i][j]) {  // 1: refused, 2: a candidate
+        found += linked[i][j] == 2;
+        continue;
+      }
       ++topo.candidate_edges;
-      const Eigen::Vector2d a = topo.nodes[i].position_m.head<2>(),
-                            b = topo.nodes[j].position_m.head<2>();
-      if (!map.segment_free(a, b)) {
+      if (!map.segment_drivable(at(i), at(j))) {
+        linked[i][j] = linked[j][i] = 1;
         ++topo.rejected_blocked;
         continue;
       }
-      const bool wall = segment_touches(map.spec(), wall_cells, a, b, map.params().robot_radius_m);
-      topo.rejected_crossing_walls += wall;
+      linked[i][j] = linked[j][i] = 2;
+      ++found;
+      const bool wall =
+          segment_touches(map.spec(), wall_cells, at(i), at(j), map.params().robot_radius_m);
       candidates_e.push_back({int(i), int(j), d});
       crosses.push_back(wall);
     }
   }
-  if (params.keep_all_free_edges) {
-    for (size_t e = 0; e < candidates_e.size(); ++e) {
-      if (!crosses[e]) topo.edges.push_back(candidates_e[e]);
-    }
-    return topo;
+  for (const auto& [i, j] : links) {
+    if (linked[i][j] == 2) continue;
+    linked[i][j] = linked[j][i] = 2;
+    ++topo.candidate_edges;
+    candidates_e.push_back({int(i), int(j), (at(i) - at(j)).norm()});
+    crosses.push_back(
+        segment_touches(map.spec(), wall_cells, at(i), at(j), map.params().robot_radius_m));
   }
+  for (const std::uint8_t c : crosses) topo.rejected_crossing_walls += c;
   // The study's tree: a minimum spanning tree, rebuilt with raised weights while a chosen edge
-  // crosses a wall; edges still crossing one at the end are dropped.
+  // crosses a wall. An edge the tree still needs at the end (no other joins its two sides) is
+  // kept: every candidate passed the footprint test, which the study's wall test (a segment
+  // against the wall cells inflated by the robot's radius, from the cells' centres) is coarser
+  // than.
   std::vector<TopoEdge> weighted = candidates_e;
   std::vector<size_t> tree;
   for (;;) {
     tree = minimum_spanning_forest(n, weighted);
     bool raised = false;
     for (const size_t e : tree) {
-      if (crosses[e]) weighted[e].weight_m *= 10.0, raised = true;
+      if (crosses[e] && weighted[e].weight_m < 1e6) weighted[e].weight_m *= 10.0, raised = true;
     }
     if (!raised || topo.mst_reruns >= params.max_mst_reruns) break;
     ++topo.mst_reruns;
   }
+  std::vector<std::uint8_t> in_tree(candidates_e.size(), 0);
   for (const size_t e : tree) {
-    if (!crosses[e]) topo.edges.push_back(candidates_e[e]);
+    in_tree[e] = 1;
+    topo.kept_near_walls += crosses[e];
+  }
+  // As asked, every edge both tests pass besides the tree, so paths need not follow it.
+  for (size_t e = 0; e < candidates_e.size(); ++e) {
+    if (in_tree[e] || (params.keep_all_free_edges && !crosses[e])) {
+      topo.edges.push_back(candidates_e[e]);
+    }
   }
   return topo;
 }

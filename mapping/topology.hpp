@@ -59,20 +59,24 @@ struct TopologyParams {
   double split_flat_ramp_above_m = 1.8;    // a flat ramp longer than this gets two nodes
   double ramp_node_offset_m = 0.35;        // ramp nodes stand this far beyond the bottom edge
   double max_edge_m = 2.6;                 // candidate edges join nodes at most this far apart
-  int neighbours = 6;  // each floor node's nearest nodes considered for edges (ramp nodes: all)
+  // Each floor node's nearest nodes it can drive to become candidate edges (ramp nodes: all).
+  int neighbours = 6;
   int max_mst_reruns = 20;
-  bool keep_all_free_edges = false;  // true: every collision-free edge, not only the tree
+  bool keep_all_free_edges = false;  // true: the tree and every edge both tests pass
 };
 
 struct Topology {
   std::vector<TopoNode> nodes;
   std::vector<TopoEdge> edges;  // the spanning tree (or every free edge, as asked)
   size_t candidate_edges = 0;
-  size_t rejected_crossing_walls = 0;  // candidates whose segment passes a wall
-  size_t rejected_blocked = 0;         // candidates the robot's footprint cannot follow
-  int mst_reruns = 0;                  // spanning trees rebuilt with raised weights
+  size_t rejected_crossing_walls = 0;  // candidates the study's wall test refuses
+  size_t kept_near_walls = 0;   // of them, tree edges kept as the only join of their two sides
+  size_t rejected_blocked = 0;  // candidates the robot's footprint cannot follow
+  int mst_reruns = 0;           // spanning trees rebuilt with raised weights
   size_t floor_cells = 0, floor_cells_covered = 0;  // reachable floor cells, and covered ones
-  size_t connector_nodes = 0;  // floor nodes added to join groups of nodes the cover left apart
+  // Nodes added to join groups of nodes the cover left apart (a lattice point seen from two
+  // groups, or points along the free cells' shortest path between them).
+  size_t connector_nodes = 0;
 };
 
 // Places the nodes and edges over the segments. Walls are the cells holding wall-class voxels

@@ -1,5 +1,6 @@
 #include "mapping/traversability.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -37,20 +38,91 @@ TraversabilityMap::TraversabilityMap(const CellSpec& spec, std::vector<CellKind>
   if (kind_.size() != spec_.cell_count() || surface_z_.size() != spec_.cell_count()) {
     throw std::invalid_argument("TraversabilityMap: per-cell arrays differ from the cell count");
   }
+  smooth_noise();
   inflate();
+}
+
+int TraversabilityMap::level_neighbours(int x, int y, float z) const {
+  int level = 0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const Eigen::Vector2i c(x + dx, y + dy);
+      if ((dx || dy) && contains(c) && walkable(kind_[index(c)]) &&
+          std::abs(surface_z_[index(c)] - z) <= params_.max_step_m) {
+        ++level;
+      }
+    }
+  }
+  return level;
+}
+
+std::vector<float> TraversabilityMap::median_surface() const {
+  std::vector<float> median(surface_z_);
+  std::vector<float> around;
+  for (int y = 0; y < spec_.dims.y(); ++y) {
+    for (int x = 0; x < spec_.dims.x(); ++x) {
+      if (!walkable(kind_[index({x, y})])) continue;
+      around.clear();
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Eigen::Vector2i c(x + dx, y + dy);
+          if (contains(c) && walkable(kind_[index(c)])) around.push_back(surface_z_[index(c)]);
+        }
+      }
+      if (around.size() < 5) continue;
+      std::nth_element(around.begin(), around.begin() + long(around.size() / 2), around.end());
+      median[index({x, y})] = around[around.size() / 2];
+    }
+  }
+  return median;
+}
+
+void TraversabilityMap::smooth_noise() {
+  const std::vector<float> median = median_surface();
+  for (size_t i = 0; i < surface_z_.size(); ++i) {
+    if (walkable(kind_[i]) && std::abs(surface_z_[i] - median[i]) > params_.max_step_m) {
+      surface_z_[i] = median[i];
+    }
+  }
+}
+
+bool TraversabilityMap::at_drop(int x, int y, const std::vector<float>& median) const {
+  const size_t i = index({x, y});
+  const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2i c(x + dx[k], y + dy[k]);
+    if (!contains(c)) continue;
+    const size_t j = index(c);
+    if (walkable(kind_[j])) {
+      if (std::abs(median[i] - median[j]) > params_.max_step_m) return true;
+    } else if (kind_[j] == CellKind::unknown && median[i] > params_.max_step_m &&
+               level_neighbours(c.x(), c.y(), median[i]) <= 4) {
+      return true;  // the unseen ground below a raised surface's edge (not a hole in it)
+    }
+  }
+  return false;
 }
 
 void TraversabilityMap::inflate() {
   blocked_.assign(spec_.cell_count(), 0);
+  const std::vector<float> median = median_surface();
   const auto obstacle_disc = disc(params_.robot_radius_m / spec_.resolution_m);
   const auto unknown_disc = disc(params_.unknown_radius_m / spec_.resolution_m);
   for (int y = 0; y < spec_.dims.y(); ++y) {
     for (int x = 0; x < spec_.dims.x(); ++x) {
       const size_t i = index({x, y});
-      if (walkable(kind_[i])) continue;
+      // Obstacles and drops (a platform's or a ramp's side, from above or below) keep the
+      // robot's body clear by its radius; unknown cells by unknown_radius_m.
+      const std::vector<Eigen::Vector2i>* offsets = nullptr;
+      if (!walkable(kind_[i])) {
+        offsets = kind_[i] == CellKind::obstacle ? &obstacle_disc : &unknown_disc;
+      } else if (at_drop(x, y, median)) {
+        offsets = &obstacle_disc;
+      } else {
+        continue;
+      }
       blocked_[i] = 1;
-      const auto& offsets = kind_[i] == CellKind::obstacle ? obstacle_disc : unknown_disc;
-      for (const Eigen::Vector2i& d : offsets) {
+      for (const Eigen::Vector2i& d : *offsets) {
         const Eigen::Vector2i c(x + d.x(), y + d.y());
         if (contains(c)) blocked_[index(c)] = 1;
       }
@@ -132,7 +204,37 @@ TraversabilityMap TraversabilityMap::from_maps(const OccupancyGrid& grid,
   }
   // Depth noise leaves single occupied voxels above the floor: an obstacle cell resting on a
   // surface with one such voxel, no wall voxel and no obstacle beside it is taken for noise.
+  // And the network mislabels single voxels of a surface (a wall voxel on a platform's top):
+  // a column whose only occupied voxel lies in the layer of the surfaces of at least 6 of its
+  // 8 neighbours is taken for that surface.
   std::vector<CellKind> filtered = kind;
+  const double reach = params.max_surface_m + params.clearance_m;
+  for (int y = 1; y + 1 < g.dims.y(); ++y) {
+    for (int x = 1; x + 1 < g.dims.x(); ++x) {
+      const size_t cell = size_t(y) * g.dims.x() + x;
+      if (kind[cell] != CellKind::obstacle || walk[cell] != CellKind::unknown) continue;
+      int layer = -1, count = 0;
+      for (int k = 0; k < g.dims.z() && z_of(k) <= reach && count < 2; ++k) {
+        if (grid.state(grid.index({x, y, k})) == VoxelState::occupied) layer = k, ++count;
+      }
+      if (count != 1) continue;
+      int flush = 0, votes[3] = {};  // floor, inclined_ramp, flat_ramp
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const size_t n = size_t(y + dy) * g.dims.x() + size_t(x + dx);
+          if ((dx || dy) && walk[n] != CellKind::unknown &&
+              std::abs(surface[n] - z_of(layer)) < 0.5 * g.resolution_m) {
+            ++flush;
+            ++votes[int(walk[n]) - int(CellKind::floor)];
+          }
+        }
+      }
+      if (flush < 6) continue;
+      const int best = int(std::max_element(votes, votes + 3) - votes);
+      filtered[cell] = CellKind(int(CellKind::floor) + best);
+      surface[cell] = float(z_of(layer));
+    }
+  }
   for (int y = 0; y < g.dims.y(); ++y) {
     for (int x = 0; x < g.dims.x(); ++x) {
       const size_t cell = size_t(y) * g.dims.x() + x;
@@ -195,22 +297,65 @@ bool TraversabilityMap::segment_free(const Eigen::Vector2d& a_m, const Eigen::Ve
   return true;
 }
 
-double TraversabilityMap::shortest_path_m(const Eigen::Vector2d& a_m,
-                                          const Eigen::Vector2d& b_m) const {
-  const Eigen::Vector2i a = cell_of(a_m), b = cell_of(b_m);
-  if (!contains(a) || !contains(b) || blocked_[index(a)] || blocked_[index(b)]) return -1.0;
+bool TraversabilityMap::segment_drivable(const Eigen::Vector2d& a_m,
+                                         const Eigen::Vector2d& b_m) const {
+  if (!segment_free(a_m, b_m)) return false;
+  const Eigen::Vector2d d = b_m - a_m;
+  const double length = d.norm();
+  if (length < 1e-9) return true;
+  const Eigen::Vector2d side = Eigen::Vector2d(-d.y(), d.x()) / length * params_.half_track_m;
+  const int n = std::max(1, int(std::ceil(length / (0.25 * spec_.resolution_m))));
+  constexpr size_t kNone = std::numeric_limits<size_t>::max();
+  size_t previous[2] = {kNone, kNone};
+  for (int s = 0; s <= n; ++s) {
+    const Eigen::Vector2d p = a_m + d * (double(s) / n);
+    size_t wheel[2];
+    for (int w = 0; w < 2; ++w) {
+      const Eigen::Vector2i c =
+          cell_of(w == 0 ? Eigen::Vector2d(p + side) : Eigen::Vector2d(p - side));
+      // A wheel over an unknown cell (ground the camera has not seen beside a wall, or beyond
+      // the map) carries no height to compare; one over an obstacle cannot be. (Refusing
+      // unknown cells under the wheels too split the graphs of generated arenas: the ground
+      // beside walls and raised surfaces is often unseen.)
+      wheel[w] = contains(c) ? index(c) : kNone;
+      if (wheel[w] != kNone && kind_[wheel[w]] == CellKind::obstacle) return false;
+      if (wheel[w] == kNone || kind_[wheel[w]] == CellKind::unknown) {
+        wheel[w] = kNone;
+        continue;
+      }
+      if (previous[w] != kNone && previous[w] != wheel[w] && !step_ok(previous[w], wheel[w])) {
+        return false;
+      }
+      previous[w] = wheel[w];
+    }
+    if (wheel[0] != kNone && wheel[1] != kNone && !step_ok(wheel[0], wheel[1])) return false;
+  }
+  return true;
+}
+
+std::vector<size_t> TraversabilityMap::path_between(const std::vector<size_t>& sources,
+                                                    const std::vector<std::uint8_t>& target,
+                                                    double* length_m) const {
   std::vector<double> dist(spec_.cell_count(), std::numeric_limits<double>::infinity());
+  std::vector<size_t> previous(spec_.cell_count(), std::numeric_limits<size_t>::max());
   using Item = std::pair<double, size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  const size_t start = index(a), target = index(b);
-  dist[start] = 0.0;
-  queue.push({0.0, start});
+  for (const size_t s : sources) {
+    if (s < dist.size() && !blocked_[s] && dist[s] > 0.0) dist[s] = 0.0, queue.push({0.0, s});
+  }
   const int nx = spec_.dims.x();
   while (!queue.empty()) {
     const auto [d, i] = queue.top();
     queue.pop();
     if (d > dist[i]) continue;
-    if (i == target) return d;
+    if (target[i]) {
+      std::vector<size_t> path;
+      for (size_t c = i; c != std::numeric_limits<size_t>::max(); c = previous[c])
+        path.push_back(c);
+      std::reverse(path.begin(), path.end());
+      if (length_m) *length_m = d;
+      return path;
+    }
     const int x = int(i % size_t(nx)), y = int(i / size_t(nx));
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
@@ -226,12 +371,23 @@ double TraversabilityMap::shortest_path_m(const Eigen::Vector2d& a_m,
         const double nd = d + spec_.resolution_m * (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0);
         if (nd < dist[j]) {
           dist[j] = nd;
+          previous[j] = i;
           queue.push({nd, j});
         }
       }
     }
   }
-  return -1.0;
+  return {};
+}
+
+double TraversabilityMap::shortest_path_m(const Eigen::Vector2d& a_m,
+                                          const Eigen::Vector2d& b_m) const {
+  const Eigen::Vector2i a = cell_of(a_m), b = cell_of(b_m);
+  if (!contains(a) || !contains(b) || blocked_[index(a)] || blocked_[index(b)]) return -1.0;
+  std::vector<std::uint8_t> target(spec_.cell_count(), 0);
+  target[index(b)] = 1;
+  double length = -1.0;
+  return path_between({index(a)}, target, &length).empty() ? -1.0 : length;
 }
 
 std::vector<std::uint8_t> TraversabilityMap::reachable_from(const Eigen::Vector2d& p_m) const {

@@ -16,13 +16,20 @@ namespace rescue {
 enum class CellKind : std::uint8_t { unknown, floor, inclined_ramp, flat_ramp, obstacle };
 
 struct TraversabilityParams {
-  double robot_radius_m = 0.25;   // obstacles are inflated by it (P3-AT half width 0.2 m + 5 cm)
+  // Obstacles and drops are inflated by it: the P3-AT's half width (0.25 m) and 5 cm for the
+  // controller's and the odometry's errors (at 0.25 a leg past a wall stub's end clipped it).
+  double robot_radius_m = 0.3;
+  // The body's own half width (0.24 m over the wheels), margin-free: the yardstick built from
+  // the true arena uses it in place of robot_radius_m.
+  double body_radius_m = 0.25;
   double unknown_radius_m = 0.0;  // unknown cells are inflated by it (0: the cell alone)
   // Largest height change between neighbouring cells: one voxel layer of the 0.1 m grid (a
   // ramp's surface climbs in steps of one layer), while a platform's edge (0.339 m) is three.
   double max_step_m = 0.12;
   double clearance_m = 0.5;    // an obstacle within this height above the surface blocks
   double max_surface_m = 0.6;  // surfaces above this (wall tops) are not walked on
+  // The wheels' lines run this far to each side of the centre (half the P3-AT's 0.40 m track).
+  double half_track_m = 0.2;
 };
 
 // Cells of `resolution_m` over x, y from `origin_m` (world frame, corner of cell 0).
@@ -66,8 +73,8 @@ class TraversabilityMap {
   Eigen::Vector2d centre_of(const Eigen::Vector2i& cell) const;
   CellKind kind(size_t i) const { return kind_[i]; }
   float surface_z_m(size_t i) const { return surface_z_[i]; }
-  // The robot's centre may stand here: walkable, no obstacle within the robot's radius, no
-  // unknown cell within unknown_radius_m.
+  // The robot's centre may stand here: walkable, no obstacle or drop within the robot's
+  // radius, no unknown cell within unknown_radius_m.
   bool free(size_t i) const { return !blocked_[i]; }
   bool free_at(const Eigen::Vector2d& p_m) const;
   // The kind of surface under a point (unknown outside the map).
@@ -76,9 +83,19 @@ class TraversabilityMap {
   // True when the robot can drive straight from a to b: every cell the segment passes (sampled
   // every quarter cell) is free and no two consecutive samples differ by more than max_step_m.
   bool segment_free(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const;
+  // True when the robot's body can follow a to b: the centre line is free (segment_free) and
+  // each wheel line (half_track_m to either side) crosses no obstacle cell and no step over
+  // max_step_m along it or between the two sides (a robot with one side on a ramp's edge and
+  // the other below rolls over); unknown cells under a wheel are passed over.
+  bool segment_drivable(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const;
   // Length of the shortest 8-connected path between the cells of a and b over free cells with
   // steps of at most max_step_m (Dijkstra); a negative value when there is none.
   double shortest_path_m(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const;
+  // The shortest such path from any of the source cells to a cell marked in `target` (cell
+  // indices, source first; empty when none), and its length.
+  std::vector<size_t> path_between(const std::vector<size_t>& sources,
+                                   const std::vector<std::uint8_t>& target,
+                                   double* length_m = nullptr) const;
   // Free cells reachable from a point (as shortest_path_m moves), as a mask per cell.
   std::vector<std::uint8_t> reachable_from(const Eigen::Vector2d& p_m) const;
   // The free cell nearest a point (breadth-first over cells, up to max_distance_m); false if
@@ -88,7 +105,17 @@ class TraversabilityMap {
 
  private:
   bool step_ok(size_t a, size_t b) const;
-  void inflate();  // blocked_ from kind_
+  // How many of the cell's 8 neighbours are walkable within a step of height z.
+  int level_neighbours(int x, int y, float z) const;
+  // Per walkable cell, the median surface of the walkable cells of its 3 x 3 block (where it
+  // holds at least 5): a lone spike or hole of noise is gone from it, a surface's edge is not.
+  std::vector<float> median_surface() const;
+  // Cells more than a step from that median (a mislabelled or noisy voxel's column) take it.
+  void smooth_noise();
+  // A walkable cell beside a drop: a 4-neighbour whose median surface is more than max_step_m
+  // from its own, or an unknown 4-neighbour of a raised surface that is not a hole in it.
+  bool at_drop(int x, int y, const std::vector<float>& median) const;
+  void inflate();  // blocked_ from kind_ and the drops
   CellSpec spec_;
   TraversabilityParams params_;
   std::vector<CellKind> kind_;

@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 
 #include "app/mission.hpp"
 #include "app/navigator.hpp"
+#include "app/topology_mapper.hpp"
 #include "app/truth_map.hpp"
 #include "mapping/topology.hpp"
 #include "perception/seg_dataset.hpp"
@@ -98,9 +101,10 @@ TEST(Topology, DijkstraEqualsFloydWarshall) {
   }
 }
 
-// A 6 x 4 m grid at 0.1 m with hand-placed surfaces: the floor everywhere, an inclined ramp
-// rising along +x over x 2.0-3.2 (y 0.4-1.6), a 2.4 m flat ramp (x 3.2-5.6, y 0.4-1.6) at its
-// top, and a 1.2 m flat ramp (x 1.0-2.2, y 2.6-3.6).
+// A 6 x 5 m grid at 0.1 m with hand-placed surfaces: the floor everywhere, an inclined ramp
+// rising along +x over x 2.0-3.2 (y 0.9-2.1), a 2.4 m flat ramp (x 3.2-5.6, y 0.9-2.1) at its
+// top, and a 1.2 m flat ramp (x 1.0-2.2, y 3.2-4.2). The floor strips beside the raised
+// surfaces are wider than the robot with its clearance from their edges.
 struct HandScene {
   OccupancyGrid grid;
   std::vector<std::uint8_t> classes;
@@ -108,7 +112,7 @@ struct HandScene {
 
 HandScene hand_scene() {
   const GridSpec spec =
-      OccupancyGrid::spec_for_box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(6, 4, 1.0), 0.1, 0.0);
+      OccupancyGrid::spec_for_box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(6, 5, 1.0), 0.1, 0.0);
   HandScene s{OccupancyGrid(spec, OccupancyParams{}),
               std::vector<std::uint8_t>(spec.voxel_count(), kSegIgnore)};
   InsertParams params;
@@ -119,11 +123,11 @@ HandScene hand_scene() {
       const Eigen::Vector3d c = s.grid.centre_of({x, y, 0});
       double z = 0.0;
       SegClass cls = SegClass::floor;
-      const bool band = c.y() > 0.4 && c.y() < 1.6;
+      const bool band = c.y() > 0.9 && c.y() < 2.1;
       if (band && c.x() > 2.0 && c.x() < 3.2)
         z = 0.3 * (c.x() - 2.0) / 1.2, cls = SegClass::inclined_ramp;
       if (band && c.x() > 3.2 && c.x() < 5.6) z = 0.3, cls = SegClass::flat_ramp;
-      if (c.x() > 1.0 && c.x() < 2.2 && c.y() > 2.6 && c.y() < 3.6)
+      if (c.x() > 1.0 && c.x() < 2.2 && c.y() > 3.2 && c.y() < 4.2)
         z = 0.3, cls = SegClass::flat_ramp;
       const Eigen::Vector3f p(float(c.x()), float(c.y()), float(z));
       for (int k = 0; k < 3; ++k)
@@ -153,7 +157,7 @@ TEST(Topology, NodeRulesOnHandBuiltSegments) {
   TopologyParams params;
   const Topology topo =
       build_topology(segments, map, std::vector<std::uint8_t>(map.spec().cell_count(), 0),
-                     Eigen::Vector2d(0.6, 3.0), params);
+                     Eigen::Vector2d(0.6, 2.7), params);
   int ramp_nodes = 0, long_flat = 0, short_flat = 0, floor_nodes = 0;
   for (const TopoNode& n : topo.nodes) {
     if (n.seg_class == int(SegClass::inclined_ramp)) {
@@ -173,7 +177,7 @@ TEST(Topology, NodeRulesOnHandBuiltSegments) {
   // (every lattice candidate's gain recomputed each round) needs after the ramp nodes.
   EXPECT_GT(topo.floor_cells, 1000u);
   EXPECT_EQ(topo.floor_cells_covered, topo.floor_cells);
-  const std::vector<std::uint8_t> reachable = map.reachable_from({0.6, 3.0});
+  const std::vector<std::uint8_t> reachable = map.reachable_from({0.6, 2.7});
   std::vector<std::uint8_t> covered(reachable.size(), 0);
   const auto sees = [&](const Eigen::Vector2d& p, size_t i) {
     const Eigen::Vector2d c =
@@ -252,9 +256,11 @@ TEST(Traversability, ShortestPathGoesRoundAWallAndStepsAreRefused) {
   const TraversabilityMap map = wall_map();
   EXPECT_FALSE(map.segment_free({1.0, 1.0}, {3.0, 1.0}));
   const double d = map.shortest_path_m({1.0, 1.0}, {3.0, 1.0});
-  // Round the wall's end (x = 2.05, y = 2.2) kept 0.25 m away: about 2 x hypot(1, 1.5).
-  EXPECT_GT(d, 2 * std::hypot(1.0, 1.45));
-  EXPECT_LT(d, 2 * std::hypot(1.0, 1.45) * 1.1);
+  // Round the wall's end (x = 2.05, y = 2.2) kept the robot's radius away: about
+  // 2 x hypot(1, 1.2 + r), and at most 8 % more for moves along the cells' 8 directions.
+  const double r = TraversabilityParams{}.robot_radius_m;
+  EXPECT_GT(d, 2 * std::hypot(1.0, 1.2 + r - 0.05));
+  EXPECT_LT(d, 2 * std::hypot(1.0, 1.2 + r + 0.1) * 1.09);
   // A 0.3 m platform edge is not a step the robot takes; a 0.1 m voxel layer is.
   CellSpec spec;
   spec.dims = Eigen::Vector2i(30, 10);
@@ -269,6 +275,41 @@ TEST(Traversability, ShortestPathGoesRoundAWallAndStepsAreRefused) {
   const TraversabilityMap layer(spec, std::vector<CellKind>(spec.cell_count(), CellKind::floor), z,
                                 TraversabilityParams{});
   EXPECT_TRUE(layer.segment_free({0.5, 0.5}, {2.5, 0.5}));
+}
+
+TEST(Traversability, DrivesClearOfRampAndPlatformSides) {
+  // A ramp up the x axis over x 1.0-3.0 (0.1 m per 0.5 m, as the grid's layers give it) to a
+  // platform at 0.4 m over x 3.0-4.0, both over y 1.0-3.0, floor elsewhere.
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(40, 40);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int y = 10; y < 30; ++y) {
+    for (int x = 10; x < 40; ++x) {
+      const size_t i = size_t(y) * 40 + size_t(x);
+      z[i] = x < 30 ? 0.1f * float((x - 10) / 5) : 0.4f;
+      kind[i] = x < 30 ? CellKind::inclined_ramp : CellKind::flat_ramp;
+    }
+  }
+  const TraversabilityMap map(spec, kind, z, TraversabilityParams{});
+  // Straight up the middle onto the platform.
+  EXPECT_TRUE(map.segment_drivable({0.5, 2.0}, {3.5, 2.0}));
+  EXPECT_GT(map.shortest_path_m({0.5, 2.0}, {3.5, 2.0}), 0.0);
+  // Up it 0.05 m inside its side: each step along the centre line is one layer, but the body
+  // hangs over the side where the ramp stands more than a layer above the floor.
+  EXPECT_FALSE(map.segment_free({0.5, 1.05}, {3.5, 1.05}));
+  EXPECT_FALSE(map.free_at({3.5, 1.05}));
+  EXPECT_FALSE(map.free_at({3.5, 0.9}));  // nor on the floor below the platform's edge
+  EXPECT_TRUE(map.free_at({3.5, 0.85 - TraversabilityParams{}.robot_radius_m}));
+  // A one-cell hole in the platform and a one-cell spike on the floor (a mislabelled voxel's
+  // column) are noise: no drop is made of them and the drives over them stay open.
+  z[size_t(20) * 40 + 35] = 0.0f;
+  z[size_t(35) * 40 + 20] = 0.3f;
+  const TraversabilityMap noisy(spec, kind, z, TraversabilityParams{});
+  EXPECT_TRUE(noisy.segment_drivable({0.5, 2.05}, {3.9, 2.05}));
+  EXPECT_TRUE(noisy.segment_drivable({0.5, 3.55}, {3.9, 3.55}));
+  EXPECT_TRUE(noisy.free_at({3.55, 2.05}));
+  EXPECT_TRUE(noisy.free_at({2.05, 3.55}));
 }
 
 // Integrates a unicycle under the navigator's commands; returns the end pose.
@@ -344,11 +385,38 @@ TEST(Navigation, SmallArenaMissionReachesTheGoalOverItsOwnMaps) {
   EXPECT_GE(t["nodes_by_class"]["inclined_ramp"].get<int>(), 2);  // one per ramp
   EXPECT_GE(t["nodes_by_class"]["flat_ramp"].get<int>(), 2);      // the 2.4 m platform, split
   EXPECT_EQ(t["floor_cells_covered"], t["floor_cells"]);
-  // Measured 1.07 (driven 5.64 m against the true shortest 5.30 m); the nodes' detours and the
+  // Measured 1.06 (driven 5.71 m against the true shortest 5.38 m); the tree's detours and the
   // odometry's drift leave room.
   EXPECT_LT(n["path_ratio"].get<double>(), 1.5);
   EXPECT_GT(n["path_ratio"].get<double>(), 0.9);
   EXPECT_GT(t["history"].size(), 1u);  // the graph grew during the drive
+}
+
+TEST(Topology, ClassesFileRoundTripsAndRefusesAForeignOrShortOne) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "classes_test";
+  std::filesystem::create_directories(dir);
+  const std::vector<std::uint8_t> classes = {0, 1, 2, 3, kSegIgnore, 1};
+  save_voxel_classes(dir / "c.bin", classes);
+  EXPECT_EQ(load_voxel_classes(dir / "c.bin", classes.size()), classes);
+  const auto message = [&](const std::filesystem::path& path, size_t count) {
+    try {
+      load_voxel_classes(path, count);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(dir / "c.bin", 7).find("holds 6 voxels, the grid 7"), std::string::npos);
+  EXPECT_NE(message(dir / "missing.bin", 6).find("cannot open"), std::string::npos);
+  {
+    std::ofstream(dir / "foreign.bin") << "rescue-grid/1\n0123456789";
+    std::ofstream short_file(dir / "short.bin", std::ios::binary);
+    std::ifstream in(dir / "c.bin", std::ios::binary);
+    const std::string whole((std::istreambuf_iterator<char>(in)), {});
+    short_file << whole.substr(0, whole.size() - 2);
+  }
+  EXPECT_NE(message(dir / "foreign.bin", 6).find("not a classes file"), std::string::npos);
+  EXPECT_NE(message(dir / "short.bin", 6).find("truncated"), std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,119 @@
+#include "app/topology_cmd.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "app/navigator.hpp"
+#include "mapping/occupancy_grid.hpp"
+
+namespace rescue {
+
+namespace {
+
+nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path.string() + ": cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path.string() + ": not JSON (" + e.what() + ")");
+  }
+}
+
+// Connected parts of the graph, largest first, as their sizes.
+std::vector<size_t> part_sizes(const Topology& t) {
+  std::vector<size_t> parent(t.nodes.size());
+  std::iota(parent.begin(), parent.end(), size_t(0));
+  const auto root = [&](size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const TopoEdge& e : t.edges) parent[root(size_t(e.a))] = root(size_t(e.b));
+  std::map<size_t, size_t> sizes;
+  for (size_t i = 0; i < t.nodes.size(); ++i) ++sizes[root(i)];
+  std::vector<size_t> out;
+  for (const auto& [r, n] : sizes) out.push_back(n);
+  std::sort(out.rbegin(), out.rend());
+  return out;
+}
+
+}  // namespace
+
+int run_topology_command(const TopologyCommandOptions& options) {
+  std::optional<OccupancyGrid> grid;
+  std::vector<std::uint8_t> classes;
+  std::vector<Eigen::Vector3d> track;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  try {
+    grid.emplace(OccupancyGrid::load(options.from / "metric_map.grid"));
+    classes = load_voxel_classes(options.from / "semantic_classes.bin", grid->spec().voxel_count());
+    const std::filesystem::path topo_path = options.from / "topology.json";
+    const nlohmann::json topo = read_json(topo_path);
+    if (!topo.contains("track_m") || !topo["track_m"].is_array() || topo["track_m"].empty()) {
+      throw std::runtime_error(topo_path.string() +
+                               ": field track_m: expected a list of [x, y, z]");
+    }
+    for (const nlohmann::json& p : topo["track_m"]) {
+      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+          !p[2].is_number()) {
+        throw std::runtime_error(topo_path.string() + ": field track_m: expected [x, y, z], got " +
+                                 p.dump());
+      }
+      track.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+    }
+    if (options.goal_m) {
+      goal = *options.goal_m;
+    } else {
+      const std::filesystem::path report_path = options.from / "report.json";
+      const nlohmann::json report = read_json(report_path);
+      const nlohmann::json* g = report.contains("navigation") && report["navigation"].is_object() &&
+                                        report["navigation"].contains("goal_m")
+                                    ? &report["navigation"]["goal_m"]
+                                    : nullptr;
+      if (!g || !g->is_array() || g->size() != 2) {
+        throw std::runtime_error(report_path.string() +
+                                 ": field navigation.goal_m: expected [x, y] (or give --goal)");
+      }
+      goal = Eigen::Vector2d((*g)[0].get<double>(), (*g)[1].get<double>());
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rescue topology: %s\n", e.what());
+    return 2;
+  }
+
+  const TopologyBuild build = build_mission_topology(*grid, classes, track, options.topology);
+  const Topology& t = build.topology;
+  const std::vector<size_t> parts = part_sizes(t);
+  std::printf(
+      "topology: %zu nodes, %zu edges, %zu connected parts (largest %zu), %zu connector "
+      "nodes, %zu candidate edges (%zu refused by the footprint test); %.0f ms\n",
+      t.nodes.size(), t.edges.size(), parts.size(), parts.empty() ? size_t(0) : parts[0],
+      t.connector_nodes, t.candidate_edges, t.rejected_blocked, build.build_ms);
+
+  // Plan as the navigator does, from where the track ends.
+  Navigator navigator(ControllerParams{}, NavigationOptions{}, t, build.map, goal);
+  const Eigen::Vector3d at = track.back();
+  navigator.update(Pose2{at.x(), at.y(), 0.0}, 0.0);
+  const nlohmann::json plan = navigator.report();
+  const std::vector<int>& path = navigator.first_plan();
+  const std::filesystem::path out = options.out.empty() ? options.from / "rebuilt" : options.out;
+  write_topology_exports(out, build, *grid, path);
+  if (path.empty()) {
+    std::printf("plan: goal (%.2f, %.2f) not planned: %s (nearest node to it: %d)\n", goal.x(),
+                goal.y(), plan.value("end_reason", std::string("?")).c_str(),
+                plan.value("nearest_node_to_goal", -1));
+    std::printf("exports: %s\n", out.string().c_str());
+    return 3;
+  }
+  std::printf("plan: %zu nodes, %.2f m from (%.2f, %.2f) to the goal (%.2f, %.2f)\n", path.size(),
+              plan.value("planned_length_m", 0.0), at.x(), at.y(), goal.x(), goal.y());
+  std::printf("exports: %s\n", out.string().c_str());
+  return 0;
+}
+
+}  // namespace rescue
