@@ -57,6 +57,11 @@ expect_exit 0 "arena-gen again" "$rescue" arena-gen --seed 5 --size 6x4.8 --out 
 cmp -s "$work/gen.yaml" "$work/gen2.yaml" || fail "the same seed wrote different arenas"
 expect_exit 0 "check a generated arena" "$rescue" check "$work/gen.yaml"
 
+mkdir -p "$work/no_mission"
+expect_exit 2 "topology on a folder with no mission in it" "$rescue" topology "$work/no_mission"
+grep -q "no_mission/metric_map.grid" "$work/stderr" || fail "topology error: $(cat "$work/stderr")"
+[[ ! -e "$work/no_mission/rebuilt" ]] || fail "a refused topology wrote its exports"
+
 expect_exit 0 "check the shipped arenas" "$rescue" check "$assets/arenas/small_6x4.yaml"
 expect_exit 0 "check the large arena" "$rescue" check "$assets/arenas/large_52x15.yaml"
 
