@@ -31,6 +31,20 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitFailed = 1;
 constexpr int kExitIncomplete = 3;
 
+// The topological map's settings, for `mission` and `topology` alike.
+void add_graph_options(CLI::App& cmd, rescue::TopologyOptions& topology) {
+  cmd.add_flag("--all-free-edges", topology.graph.keep_all_free_edges,
+               "Plan over every collision-free edge instead of the spanning tree");
+  cmd.add_option("--cover-radius", topology.graph.floor_cover_radius_m,
+                 "Every reachable floor cell lies within this of a node (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_option("--robot-radius", topology.traversability.robot_radius_m,
+                 "Obstacles and drops are inflated by this (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,13 +112,7 @@ int main(int argc, char** argv) {
   bool from_route_end = false;
   mission_cmd->add_flag("--nav-from-route-end", from_route_end,
                         "Drive to the goal from where the route ended (default: from the start)");
-  mission_cmd->add_flag("--all-free-edges", mission.topology.graph.keep_all_free_edges,
-                        "Plan over every collision-free edge instead of the spanning tree");
-  mission_cmd
-      ->add_option("--cover-radius", mission.topology.graph.floor_cover_radius_m,
-                   "Every reachable floor cell lies within this of a node (m)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  add_graph_options(*mission_cmd, mission.topology);
   mission_cmd->add_option("--seg-model", mission.semantic.model,
                           "Segmentation weights (default: assets/models/dgcnn_slim.pt)");
 
@@ -246,18 +254,7 @@ int main(int argc, char** argv) {
   topo_cmd->add_option("--out", topo_cmd_options.out, "Exports folder (default: FROM/rebuilt)");
   topo_cmd->add_option("--goal", topo_goal, "Goal x y (m; default: the mission's goal)")
       ->expected(2);
-  topo_cmd->add_flag("--all-free-edges", topo_cmd_options.topology.graph.keep_all_free_edges,
-                     "Plan over every collision-free edge instead of the spanning tree");
-  topo_cmd
-      ->add_option("--cover-radius", topo_cmd_options.topology.graph.floor_cover_radius_m,
-                   "Every reachable floor cell lies within this of a node (m)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  topo_cmd
-      ->add_option("--robot-radius", topo_cmd_options.topology.traversability.robot_radius_m,
-                   "Obstacles and drops are inflated by this (m)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  add_graph_options(*topo_cmd, topo_cmd_options.topology);
 
   CLI11_PARSE(app, argc, argv);
 
