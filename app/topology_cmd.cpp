@@ -2,14 +2,13 @@
 
 #include <cstdio>
 #include <fstream>
-#include <map>
-#include <numeric>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "app/navigator.hpp"
 #include "mapping/occupancy_grid.hpp"
+#include "mapping/topology.hpp"
 
 namespace rescue {
 
@@ -23,23 +22,6 @@ nlohmann::json read_json(const std::filesystem::path& path) {
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(path.string() + ": not JSON (" + e.what() + ")");
   }
-}
-
-// Connected parts of the graph, largest first, as their sizes.
-std::vector<size_t> part_sizes(const Topology& t) {
-  std::vector<size_t> parent(t.nodes.size());
-  std::iota(parent.begin(), parent.end(), size_t(0));
-  const auto root = [&](size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  for (const TopoEdge& e : t.edges) parent[root(size_t(e.a))] = root(size_t(e.b));
-  std::map<size_t, size_t> sizes;
-  for (size_t i = 0; i < t.nodes.size(); ++i) ++sizes[root(i)];
-  std::vector<size_t> out;
-  for (const auto& [r, n] : sizes) out.push_back(n);
-  std::sort(out.rbegin(), out.rend());
-  return out;
 }
 
 }  // namespace
@@ -88,7 +70,7 @@ int run_topology_command(const TopologyCommandOptions& options) {
 
   const TopologyBuild build = build_mission_topology(*grid, classes, track, options.topology);
   const Topology& t = build.topology;
-  const std::vector<size_t> parts = part_sizes(t);
+  const std::vector<size_t> parts = connected_part_sizes(t.nodes.size(), t.edges);
   std::printf(
       "topology: %zu nodes, %zu edges, %zu connected parts (largest %zu), %zu connector "
       "nodes, %zu candidate edges (%zu refused by the footprint test); %.0f ms\n",

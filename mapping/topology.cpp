@@ -224,6 +224,16 @@ std::vector<size_t> minimum_spanning_forest(size_t node_count, const std::vector
   return chosen;
 }
 
+std::vector<size_t> connected_part_sizes(size_t node_count, const std::vector<TopoEdge>& edges) {
+  Forest forest(node_count);
+  for (const TopoEdge& e : edges) forest.join(size_t(e.a), size_t(e.b));
+  std::vector<size_t> sizes(node_count, 0);
+  for (size_t i = 0; i < node_count; ++i) ++sizes[forest.root(i)];
+  sizes.erase(std::remove(sizes.begin(), sizes.end(), size_t(0)), sizes.end());
+  std::sort(sizes.rbegin(), sizes.rend());
+  return sizes;
+}
+
 std::vector<int> shortest_path(size_t node_count, const std::vector<TopoEdge>& edges, int from,
                                int to, double* length_m) {
   if (from < 0 || to < 0 || size_t(from) >= node_count || size_t(to) >= node_count) return {};

@@ -100,6 +100,9 @@ bool segment_touches(const CellSpec& spec, const std::vector<std::uint8_t>& cell
 // in order of weight (ties by index).
 std::vector<size_t> minimum_spanning_forest(size_t node_count, const std::vector<TopoEdge>& edges);
 
+// The sizes of the graph's connected parts, largest first.
+std::vector<size_t> connected_part_sizes(size_t node_count, const std::vector<TopoEdge>& edges);
+
 // Dijkstra from `from` to `to` over undirected weighted edges: the node sequence (empty when
 // `to` cannot be reached) and its length.
 std::vector<int> shortest_path(size_t node_count, const std::vector<TopoEdge>& edges, int from,

@@ -297,6 +297,24 @@ bool TraversabilityMap::segment_free(const Eigen::Vector2d& a_m, const Eigen::Ve
   return true;
 }
 
+template <typename Visit>
+void TraversabilityMap::for_each_move(size_t i, Visit&& visit) const {
+  const int nx = spec_.dims.x();
+  const int x = int(i % size_t(nx)), y = int(i / size_t(nx));
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const Eigen::Vector2i c(x + dx, y + dy);
+      if ((dx == 0 && dy == 0) || !contains(c)) continue;
+      const size_t j = index(c);
+      if (blocked_[j] || !step_ok(i, j)) continue;
+      // No cutting corners: a diagonal move needs both cells beside it.
+      const bool diagonal = dx != 0 && dy != 0;
+      if (diagonal && (blocked_[index({x + dx, y})] || blocked_[index({x, y + dy})])) continue;
+      visit(j, spec_.resolution_m * (diagonal ? std::sqrt(2.0) : 1.0));
+    }
+  }
+}
+
 bool TraversabilityMap::segment_drivable(const Eigen::Vector2d& a_m,
                                          const Eigen::Vector2d& b_m) const {
   if (!segment_free(a_m, b_m)) return false;
@@ -343,7 +361,6 @@ std::vector<size_t> TraversabilityMap::path_between(const std::vector<size_t>& s
   for (const size_t s : sources) {
     if (s < dist.size() && !blocked_[s] && dist[s] > 0.0) dist[s] = 0.0, queue.push({0.0, s});
   }
-  const int nx = spec_.dims.x();
   while (!queue.empty()) {
     const auto [d, i] = queue.top();
     queue.pop();
@@ -356,26 +373,13 @@ std::vector<size_t> TraversabilityMap::path_between(const std::vector<size_t>& s
       if (length_m) *length_m = d;
       return path;
     }
-    const int x = int(i % size_t(nx)), y = int(i / size_t(nx));
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const Eigen::Vector2i c(x + dx, y + dy);
-        if (!contains(c)) continue;
-        const size_t j = index(c);
-        if (blocked_[j] || !step_ok(i, j)) continue;
-        // No cutting corners: a diagonal move needs both cells beside it.
-        if (dx != 0 && dy != 0 && (blocked_[index({x + dx, y})] || blocked_[index({x, y + dy})])) {
-          continue;
-        }
-        const double nd = d + spec_.resolution_m * (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0);
-        if (nd < dist[j]) {
-          dist[j] = nd;
-          previous[j] = i;
-          queue.push({nd, j});
-        }
+    for_each_move(i, [&](size_t j, double step_m) {
+      if (d + step_m < dist[j]) {
+        dist[j] = d + step_m;
+        previous[j] = i;
+        queue.push({dist[j], j});
       }
-    }
+    });
   }
   return {};
 }
@@ -396,24 +400,12 @@ std::vector<std::uint8_t> TraversabilityMap::reachable_from(const Eigen::Vector2
   if (!contains(a) || blocked_[index(a)]) return reached;
   std::deque<size_t> queue{index(a)};
   reached[index(a)] = 1;
-  const int nx = spec_.dims.x();
   while (!queue.empty()) {
     const size_t i = queue.front();
     queue.pop_front();
-    const int x = int(i % size_t(nx)), y = int(i / size_t(nx));
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const Eigen::Vector2i c(x + dx, y + dy);
-        if ((dx == 0 && dy == 0) || !contains(c)) continue;
-        const size_t j = index(c);
-        if (reached[j] || blocked_[j] || !step_ok(i, j)) continue;
-        if (dx != 0 && dy != 0 && (blocked_[index({x + dx, y})] || blocked_[index({x, y + dy})])) {
-          continue;
-        }
-        reached[j] = 1;
-        queue.push_back(j);
-      }
-    }
+    for_each_move(i, [&](size_t j, double) {
+      if (!reached[j]) reached[j] = 1, queue.push_back(j);
+    });
   }
   return reached;
 }

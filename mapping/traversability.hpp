@@ -105,6 +105,10 @@ class TraversabilityMap {
 
  private:
   bool step_ok(size_t a, size_t b) const;
+  // Calls visit(j, length_m) for each move from cell i the paths take: to a free 8-neighbour
+  // within a step, diagonals only with both cells beside them free.
+  template <typename Visit>
+  void for_each_move(size_t i, Visit&& visit) const;
   // How many of the cell's 8 neighbours are walkable within a step of height z.
   int level_neighbours(int x, int y, float z) const;
   // Per walkable cell, the median surface of the walkable cells of its 3 x 3 block (where it

@@ -68,6 +68,13 @@ TEST(Topology, SpanningTreeWeightEqualsTheLightestOfAllSpanningTrees) {
   }
 }
 
+TEST(Topology, ConnectedPartsAreCountedLargestFirst) {
+  const std::vector<TopoEdge> edges = {{0, 1, 1.0}, {1, 2, 1.0}, {3, 4, 1.0}, {2, 0, 1.0}};
+  EXPECT_EQ(connected_part_sizes(6, edges), (std::vector<size_t>{3, 2, 1}));
+  EXPECT_EQ(connected_part_sizes(2, {}), (std::vector<size_t>{1, 1}));
+  EXPECT_TRUE(connected_part_sizes(0, {}).empty());
+}
+
 TEST(Topology, DijkstraEqualsFloydWarshall) {
   std::mt19937 rng(5);
   for (int trial = 0; trial < 50; ++trial) {
