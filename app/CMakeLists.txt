@@ -2,6 +2,8 @@
 # `rescue` program. The only module that sees all the others.
 add_library(rescue_app
   bench.cpp
+  det_commands.cpp
+  det_dataset_cmd.cpp
   frame_dump.cpp
   image_files.cpp
   map_bench.cpp
@@ -16,6 +18,7 @@ add_library(rescue_app
   topology_cmd.cpp
   topology_mapper.cpp
   truth_map.cpp
+  victim_mapper.cpp
 )
 target_compile_definitions(rescue_app PRIVATE
   RESCUE_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")

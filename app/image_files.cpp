@@ -1,5 +1,6 @@
 #include "app/image_files.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -8,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/atomic_file.hpp"
+#include "engine/yaml_fields.hpp"
 
 namespace rescue {
 
@@ -52,6 +54,29 @@ void write_color_png(const std::filesystem::path& path, const ColorImage& image)
     }
   }
   write_png(path, mat);
+}
+
+void draw_labelled_box(ColorImage& image, int x0, int y0, int x1, int y1, Rgb8 color,
+                       const std::string& label) {
+  static_assert(sizeof(Rgb8) == 3, "Rgb8 must be packed for OpenCV to draw on it");
+  cv::Mat mat(image.height, image.width, CV_8UC3, image.pixels.data());
+  const cv::Scalar c(color.r, color.g, color.b);  // the image's own channel order
+  cv::rectangle(mat, cv::Point(x0, y0), cv::Point(x1 - 1, y1 - 1), c, 2);
+  if (!label.empty()) {
+    cv::putText(mat, label, cv::Point(x0, std::max(12, y0 - 4)), cv::FONT_HERSHEY_SIMPLEX, 0.45, c,
+                1, cv::LINE_AA);
+  }
+}
+
+ColorImage read_color_png(const std::filesystem::path& path) {
+  const cv::Mat mat = cv::imread(path.string(), cv::IMREAD_COLOR);
+  if (mat.empty()) throw ConfigError(path.string() + ": cannot read it as a colour image");
+  ColorImage image(mat.cols, mat.rows);
+  for (int v = 0; v < image.height; ++v) {
+    const auto* row = mat.ptr<cv::Vec3b>(v);
+    for (int u = 0; u < image.width; ++u) image.at(u, v) = Rgb8{row[u][2], row[u][1], row[u][0]};
+  }
+  return image;
 }
 
 void write_depth_png(const std::filesystem::path& path, const DepthImage& depth) {

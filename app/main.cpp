@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 
 #include "app/bench.hpp"
+#include "app/det_commands.hpp"
+#include "app/det_dataset_cmd.hpp"
 #include "app/frame_dump.hpp"
 #include "app/map_bench.hpp"
 #include "app/mission.hpp"
@@ -115,6 +117,15 @@ int main(int argc, char** argv) {
   add_graph_options(*mission_cmd, mission.topology);
   mission_cmd->add_option("--seg-model", mission.semantic.model,
                           "Segmentation weights (default: assets/models/dgcnn_slim.pt)");
+  bool no_victims = false;
+  mission_cmd->add_flag("--no-victims", no_victims, "Leave out the victim search (detector)");
+  mission_cmd->add_option("--det-model", mission.victims.model,
+                          "Victim detector weights (default: assets/models/victim_detector.pt)");
+  mission_cmd
+      ->add_option("--det-every", mission.victims.every_n_frames,
+                   "Run the detector on every N-th camera frame")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
 
   FrameDumpOptions frames;
   frames.arena_path = default_arena;
@@ -185,6 +196,13 @@ int main(int argc, char** argv) {
   dataset_cmd->add_option("--every", dataset.every_n_frames, "Sample every N-th camera frame")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  bool victims_dataset = false;
+  VictimDatasetOptions victim_data;
+  dataset_cmd->add_flag("--victims", victims_dataset,
+                        "Write colour images with victims' boxes (the detector's data) instead");
+  dataset_cmd->add_option("--views", victim_data.views.views, "--victims: images per arena")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   dataset_cmd
       ->add_option("--points-per-block", dataset.blocks.points_per_block,
                    "Points per 1 m x 1 m block")
@@ -240,6 +258,58 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
+  TrainDetCommand train_det;
+  CLI::App* train_det_cmd = app.add_subcommand(
+      "train-det", "Train the victim detector on images of rescue dataset --victims");
+  train_det_cmd->add_option("--data", train_det.data, "Data folder with train/ and val/")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  train_det_cmd
+      ->add_option("--out", train_det.train.out, "Weights file to write (its manifest: FILE.json)")
+      ->required();
+  train_det_cmd->add_option("--epochs", train_det.train.epochs, "Epochs")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_det_cmd->add_option("--batch", train_det.train.batch, "Images per step")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_det_cmd->add_option("--lr", train_det.train.learning_rate, "Adam's learning rate")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_det_cmd
+      ->add_option("--lr-drop-epoch", train_det.train.lr_drop_epoch,
+                   "From this epoch on the learning rate is a tenth (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  train_det_cmd->add_option("--seed", train_det.train.seed, "Seed")->capture_default_str();
+  train_det_cmd->add_option("--threads", train_det.train.threads, "libtorch threads")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_det_cmd->add_flag("--resume", train_det.train.resume, "Continue from OUT.ckpt");
+
+  EvalDetOptions eval_det;
+  bool eval_det_no_hog = false;
+  CLI::App* eval_det_cmd = app.add_subcommand(
+      "eval-det", "Score the victim detector and OpenCV's HOG person detector on data sets");
+  eval_det_cmd->add_option("--model", eval_det.model, "Weights file (omit: HOG only)");
+  eval_det_cmd->add_option("--data", eval_det.data, "Data set folders (rescue dataset --victims)")
+      ->required()
+      ->expected(1, -1);
+  eval_det_cmd->add_flag("--no-hog", eval_det_no_hog, "Leave out the HOG baseline");
+  eval_det_cmd->add_option("--threads", eval_det.threads, "libtorch threads")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
+  std::filesystem::path bench_det_model;
+  int bench_det_frames = 100;
+  CLI::App* bench_det_cmd =
+      app.add_subcommand("bench-det", "Milliseconds per camera frame of the victim detector");
+  bench_det_cmd->add_option("--model", bench_det_model,
+                            "Weights file (omit: the default network, random weights)");
+  bench_det_cmd->add_option("--frames", bench_det_frames, "Frames timed per thread count")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
   std::filesystem::path check_path;
   CLI::App* check_cmd = app.add_subcommand("check", "Validate an arena file and summarise it");
   check_cmd->add_option("arena", check_path, "Arena file")->required();
@@ -263,6 +333,7 @@ int main(int argc, char** argv) {
       mission.depth_noise = !no_depth_noise;
       mission.semantic_map = !no_semantic;
       mission.navigate = !no_navigate;
+      mission.victim_search = !no_victims;
       mission.navigate_from_start = !from_route_end;
       mission.map.memory_budget_bytes = static_cast<size_t>(map_memory_mb * 1024.0 * 1024.0);
       const MissionResult result = run_mission(mission);
@@ -310,6 +381,18 @@ int main(int argc, char** argv) {
                 << " waypoints\n";
       return 0;
     }
+    if (*dataset_cmd && victims_dataset) {
+      victim_data.arenas = dataset.arenas;
+      victim_data.robot_path = dataset.robot_path;
+      victim_data.out_dir = dataset.out_dir;
+      victim_data.views.seed = dataset.seed;
+      const VictimDatasetSummary summary = write_victim_dataset(victim_data);
+      std::cout << "wrote " << summary.images << " images from " << summary.arenas << " arenas ("
+                << summary.images_with_victims << " with victims, " << summary.boxes
+                << " victim boxes, " << summary.ignored << " too little visible) to "
+                << dataset.out_dir.string() << "\n";
+      return 0;
+    }
     if (*dataset_cmd) {
       const DatasetSummary summary = write_dataset(dataset);
       std::cout << "wrote " << summary.blocks << " blocks of " << dataset.blocks.points_per_block
@@ -335,6 +418,19 @@ int main(int argc, char** argv) {
     }
     if (*bench_seg_cmd) {
       run_bench_seg(bench_seg_repeats);
+      return 0;
+    }
+    if (*train_det_cmd) {
+      run_train_det(std::move(train_det));
+      return 0;
+    }
+    if (*eval_det_cmd) {
+      eval_det.hog = !eval_det_no_hog;
+      run_eval_det(eval_det);
+      return 0;
+    }
+    if (*bench_det_cmd) {
+      run_bench_det(bench_det_model, bench_det_frames);
       return 0;
     }
     if (*topo_cmd) {

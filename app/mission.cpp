@@ -122,6 +122,13 @@ MissionResult run_mission(const MissionOptions& options) {
       semantic = std::make_unique<SemanticMapper>(semantic_options, mapper->grid().spec());
     }
   }
+  std::unique_ptr<VictimMapper> victims;
+  if (options.victim_search) {
+    VictimMapOptions victim_options = options.victims;
+    if (victim_options.model.empty())
+      victim_options.model = assets_dir() / "models" / "victim_detector.pt";
+    victims = std::make_unique<VictimMapper>(victim_options);
+  }
   // The topological map as it grows during the mapping drive (the study's figure 18).
   nlohmann::json topology_history = nlohmann::json::array();
   double next_history_s = options.topology.history_every_s;
@@ -151,15 +158,15 @@ MissionResult run_mission(const MissionOptions& options) {
                                   {"edges", b.topology.edges.size()},
                                   {"nodes_by_class", nodes_by_class(b.topology)}});
     }
+    // The camera pose the robot believes: odometry (with IMU attitude) and the mount.
+    const Transform T_world_camera =
+        options.map_by_ground_truth ? frame.T_world_camera
+                                    : sim.odometry().T_world_body() * sim.camera().T_body_camera();
     if (mapper) {
-      // The camera pose the robot believes: odometry (with IMU attitude) and the mount.
-      const Transform T_world_camera =
-          options.map_by_ground_truth
-              ? frame.T_world_camera
-              : sim.odometry().T_world_body() * sim.camera().T_body_camera();
       mapper->insert(frame, sim.camera().intrinsics(), T_world_camera);
       if (semantic) semantic->observe(frame, sim.camera().intrinsics(), T_world_camera);
     }
+    if (victims) victims->observe(frame, sim.camera().intrinsics(), T_world_camera);
   });
   const double budget_s =
       options.max_sim_time_s > 0 ? options.max_sim_time_s : sim.route_time_budget_s();
@@ -253,6 +260,7 @@ MissionResult run_mission(const MissionOptions& options) {
     semantic->finish();
     r["semantic"] = semantic->report(mapper->grid());
   }
+  if (victims) r["victims"] = victims->report(sim.model());
   if (topology) {
     r["topology"] = topology_report(*topology, sim.model(), *truth_map);
     r["topology"]["history"] = topology_history;
@@ -265,6 +273,7 @@ MissionResult run_mission(const MissionOptions& options) {
     result.report_path = options.out_dir / arena.name / "report.json";
     if (mapper) mapper->write_exports(result.report_path.parent_path());
     if (semantic) semantic->write_exports(mapper->grid(), result.report_path.parent_path());
+    if (victims) victims->write_images(result.report_path.parent_path());
     if (topology && !topology->topology.nodes.empty()) {
       std::vector<int> path;
       for (const auto& n : navigation["planned_path"]) path.push_back(n.get<int>());
@@ -309,6 +318,13 @@ std::string mission_summary(const nlohmann::json& r) {
     }
     s << "; " << m["segmentations"].get<size_t>() << " blocks, "
       << m["ms_per_segmentation"].get<double>() << " ms each\n";
+  }
+  if (r.contains("victims")) {
+    const auto& v = r["victims"];
+    s << "  victims: " << v["found"].get<int>() << " of " << v["true_count"].get<int>()
+      << " found, " << v["false_victims"].get<int>() << " false; position error mean "
+      << v["mean_error_m"].get<double>() << " m, max " << v["max_error_m"].get<double>()
+      << " m; detector " << v["detector"]["ms_per_run"].get<double>() << " ms per frame\n";
   }
   if (r.contains("topology")) {
     const auto& t = r["topology"];

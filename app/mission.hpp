@@ -12,6 +12,7 @@
 #include "app/semantic_mapper.hpp"
 #include "app/simulation.hpp"
 #include "app/topology_mapper.hpp"
+#include "app/victim_mapper.hpp"
 
 namespace rescue {
 
@@ -38,6 +39,9 @@ struct MissionOptions {
   bool navigate_from_start = true;
   TopologyOptions topology;
   NavigationOptions navigation;
+  // The victim search during the mapping drive: detector, localisation, merge, score.
+  bool victim_search = true;
+  VictimMapOptions victims;  // victims.model empty: the shipped assets/models/victim_detector.pt
 };
 
 struct MissionResult {

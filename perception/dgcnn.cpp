@@ -9,9 +9,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/atomic_file.hpp"
-#include "engine/hash.hpp"
 #include "engine/random.hpp"
+#include "perception/torch_weights.hpp"
 
 namespace rescue {
 
@@ -109,17 +108,6 @@ void check_config(const DgcnnConfig& c, const std::string& source) {
   if (c.head.size() != 2 || c.head[0] < 1 || c.head[1] < 1) throw bad("head", "two widths");
   if (!(c.dropout >= 0 && c.dropout < 1)) throw bad("dropout", "a probability in [0, 1)");
   if (c.points < c.k || c.points > 65536) throw bad("points", "k to 65536 points per block");
-}
-
-std::uint64_t file_checksum(const std::filesystem::path& path, std::uint64_t* size) {
-  std::ifstream in(path, std::ios::binary);
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (size) *size = bytes.size();
-  return fnv1a(kFnvOffset, bytes.data(), bytes.size());
-}
-
-std::filesystem::path manifest_path(const std::filesystem::path& weights) {
-  return std::filesystem::path(weights.string() + ".json");
 }
 
 torch::Tensor block_tensor(const std::vector<float>& features, int blocks, const DgcnnConfig& c) {
@@ -237,65 +225,14 @@ Segmenter Segmenter::untrained(const DgcnnConfig& config, std::uint64_t seed) {
 }
 
 Segmenter Segmenter::load(const std::filesystem::path& weights) {
-  const std::filesystem::path mpath = manifest_path(weights);
-  const std::string w = weights.string(), m = mpath.string();
-  if (!std::filesystem::is_regular_file(weights)) throw ModelError(w + ": no such weights file");
-  if (!std::filesystem::is_regular_file(mpath)) {
-    throw ModelError(m + ": no manifest beside the weights (expected " + m + ")");
-  }
-  nlohmann::json manifest;
-  try {
-    std::ifstream in(mpath);
-    manifest = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw ModelError(m + ": not valid JSON (" + e.what() + ")");
-  }
-  if (!manifest.is_object() || manifest.value("format", "") != "rescue-dgcnn/1") {
-    throw ModelError(m + ": format: expected \"rescue-dgcnn/1\"");
-  }
-  if (!manifest.contains("config")) throw ModelError(m + ": missing field config");
-  const DgcnnConfig config = config_from_json(manifest["config"], m);
-  std::uint64_t size = 0;
-  const std::uint64_t checksum = file_checksum(weights, &size);
-  if (manifest.contains("weights_bytes") &&
-      manifest["weights_bytes"].get<std::uint64_t>() != size) {
-    throw ModelError(w + ": " + std::to_string(size) + " bytes, the manifest says " +
-                     std::to_string(manifest["weights_bytes"].get<std::uint64_t>()) +
-                     " (truncated or replaced)");
-  }
-  if (!manifest.contains("weights_fnv1a") ||
-      manifest["weights_fnv1a"].get<std::string>() != std::to_string(checksum)) {
-    throw ModelError(w + ": checksum differs from the manifest's (damaged or replaced)");
-  }
+  const nlohmann::json manifest = read_manifest(weights, "rescue-dgcnn/1");
+  const DgcnnConfig config = config_from_json(manifest["config"], manifest_path(weights).string());
   auto impl = std::make_unique<Impl>();
   impl->config = config;
   impl->manifest = manifest;
   impl->net = DgcnnNet(config);
-  // Shapes as the configuration builds them; torch::load would silently take others.
-  std::vector<std::pair<std::string, std::vector<int64_t>>> expected;
-  for (const auto& p : impl->net->named_parameters())
-    expected.push_back({p.key(), p.value().sizes().vec()});
-  for (const auto& b : impl->net->named_buffers())
-    expected.push_back({b.key(), b.value().sizes().vec()});
-  try {
-    torch::load(impl->net, w);
-  } catch (const c10::Error& e) {
-    throw ModelError(w + ": cannot be read as the weights of its manifest's network (" +
-                     std::string(e.what_without_backtrace()).substr(0, 200) + ")");
-  }
-  size_t i = 0;
-  auto check = [&](const std::string& key, const torch::Tensor& t) {
-    if (i >= expected.size() || expected[i].first != key || expected[i].second != t.sizes().vec()) {
-      std::ostringstream s;
-      s << w << ": tensor " << key << " has shape " << t.sizes()
-        << ", not the one the manifest's config (" << config.name << ", " << config.classes
-        << " classes) gives";
-      throw ModelError(s.str());
-    }
-    ++i;
-  };
-  for (const auto& p : impl->net->named_parameters()) check(p.key(), p.value());
-  for (const auto& b : impl->net->named_buffers()) check(b.key(), b.value());
+  load_checked_weights(impl->net, weights,
+                       config.name + ", " + std::to_string(config.classes) + " classes");
   impl->net->eval();
   return Segmenter(std::move(impl));
 }
@@ -486,11 +423,6 @@ TrainResult train_segmenter(const TrainOptions& o) {
       result.best_val_mean_iou = v.mean_iou;
       result.best_epoch = epoch;
       // The best weights so far, then their manifest (both atomically).
-      const std::filesystem::path tmp = o.out.string() + ".tmp";
-      torch::save(net, tmp.string());
-      std::filesystem::rename(tmp, o.out);
-      std::uint64_t size = 0;
-      const std::uint64_t checksum = file_checksum(o.out, &size);
       nlohmann::json iou = nlohmann::json::object();
       for (int c = 0; c < kSegClassCount; ++c) iou[seg_class_name(c)] = v.iou[c];
       const nlohmann::json manifest = {
@@ -511,10 +443,8 @@ TrainResult train_segmenter(const TrainOptions& o) {
           {"learning_rate", o.learning_rate},
           {"lr_drop_epoch", o.lr_drop_epoch},
           {"val_scores",
-           {{"mean_iou", v.mean_iou}, {"overall_accuracy", v.overall_accuracy}, {"iou", iou}}},
-          {"weights_bytes", size},
-          {"weights_fnv1a", std::to_string(checksum)}};
-      write_file_atomic(manifest_path(o.out), manifest.dump(2) + "\n");
+           {{"mean_iou", v.mean_iou}, {"overall_accuracy", v.overall_accuracy}, {"iou", iou}}}};
+      save_weights(net, o.out, manifest);
     }
     {
       torch::serialize::OutputArchive archive;

@@ -13,15 +13,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "perception/model_files.hpp"
 #include "perception/seg_dataset.hpp"
 
 namespace rescue {
-
-// A bad weights file or manifest: the message names the file and what was expected.
-class ModelError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct DgcnnConfig {
   std::string name = "published";

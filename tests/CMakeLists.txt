@@ -19,6 +19,8 @@ set(RESCUE_TESTS
   semantic_map_test
   topology_test
   route_follower_test
+  detection_test
+  victim_locator_test
 )
 set(RESCUE_TEST_ENV "")
 if(RESCUE_SANITIZE)

@@ -70,6 +70,15 @@ TEST(ArenaFile, LoadSaveLoadGivesTheSameArena) {
   }
 }
 
+TEST(ArenaFile, CurledVictimsWithALookRoundTrip) {
+  const Arena arena = parse_arena(
+      test::replaced(kValid, "pose: lying", "pose: curled, height: 0.7, look: 41"), "t");
+  ASSERT_EQ(arena.victims.size(), 1u);
+  EXPECT_EQ(arena.victims[0].pose, VictimPose::curled);
+  EXPECT_EQ(arena.victims[0].look, 41);
+  EXPECT_EQ(parse_arena(arena_to_yaml(arena), "saved"), arena);
+}
+
 TEST(ArenaFile, SaveWritesAFileThatLoads) {
   const Arena arena = parse_arena(kValid, "t.yaml");
   const auto path = std::filesystem::temp_directory_path() / "rescue_arena_save_test.yaml";
@@ -137,7 +146,9 @@ TEST(ArenaFile, MalformedFilesGiveOneClearMessage) {
       {"victim in a wall", test::replaced(kValid, "[5.3, 3.4], heading: 30", "[2.4, 1.0]"),
        "bad.yaml:8: victims[0].at: the victim stands inside elements[0] (wall)"},
       {"bad pose", test::replaced(kValid, "pose: lying", "pose: dancing"),
-       "bad.yaml:8: victims[0].pose: expected lying or sitting, got 'dancing'"},
+       "bad.yaml:8: victims[0].pose: expected lying, sitting or curled, got 'dancing'"},
+      {"bad look", test::replaced(kValid, "pose: lying", "pose: curled, look: -3"),
+       "bad.yaml:8: victims[0].look: expected an integer >= 0, got -3"},
       {"wrong format", test::replaced(kValid, "rescue-arena/1", "rescue-arena/9"),
        "bad.yaml:1: format: expected 'rescue-arena/1'"},
       {"route outside", test::replaced(kValid, "[1.2, 1.2]]", "[1.2, 9.2]]"),

@@ -17,7 +17,8 @@ expect_exit() {  # expected_status description command...
   [[ $status -eq $expected ]] || fail "$what: exit $status, expected $expected ($(cat "$work/stderr"))"
 }
 
-for cmd in mission frames bench check arena-gen dataset train-seg eval-seg bench-seg; do
+for cmd in mission frames bench check arena-gen dataset train-seg eval-seg bench-seg train-det \
+  eval-det bench-det topology; do
   expect_exit 0 "$cmd --help" "$rescue" "$cmd" --help
   grep -q -- "--" "$work/stdout" || fail "$cmd --help printed no options"
 done
@@ -45,6 +46,31 @@ grep -q "over the memory budget of 1024.0 MB" "$work/stderr" || fail "memory bud
 expect_exit 2 "a missing segmentation weights file" "$rescue" mission --seg-model "$work/none.pt" --out "$work/out"
 grep -q "none.pt: no such weights file" "$work/stderr" || fail "weights error: $(cat "$work/stderr")"
 [[ ! -e "$work/out" ]] || fail "a mission without its weights wrote output"
+expect_exit 2 "a missing detector weights file" "$rescue" mission --det-model "$work/none.pt" --out "$work/out"
+grep -q "none.pt: no such weights file" "$work/stderr" || fail "detector weights error: $(cat "$work/stderr")"
+[[ ! -e "$work/out" ]] || fail "a mission without its detector wrote output"
+cp "$assets/models/victim_detector.pt" "$work/det.pt"
+cp "$assets/models/dgcnn_slim.pt.json" "$work/det.pt.json"
+expect_exit 2 "detector weights with another network's manifest" "$rescue" bench-det --model "$work/det.pt"
+grep -q 'det.pt.json: format: expected "rescue-detector/1"' "$work/stderr" ||
+  fail "detector manifest error: $(cat "$work/stderr")"
+mkdir -p "$work/victims"
+printf '{"format": "rescue-victims/1", "images": [{"file": "a.png", "boxes": [[1, 2, 3]]}]}' \
+  >"$work/victims/labels.json"
+expect_exit 2 "eval-det on a malformed data set" "$rescue" eval-det --data "$work/victims"
+grep -q "labels.json: images\[0\].boxes\[0\]: expected a box" "$work/stderr" ||
+  fail "data set error: $(cat "$work/stderr")"
+expect_exit 2 "eval-det on a folder without labels" "$rescue" eval-det --data "$work"
+grep -q "labels.json: cannot open it" "$work/stderr" || fail "data set error: $(cat "$work/stderr")"
+expect_exit 2 "dataset --victims on a malformed arena" "$rescue" dataset --victims \
+  --arenas "$work/bad.yaml" --out "$work/vdata"
+[[ ! -e "$work/vdata" ]] || fail "a refused data set wrote output"
+expect_exit 0 "dataset --victims" "$rescue" dataset --victims --views 3 \
+  --arenas "$assets/arenas/small_6x4.yaml" --out "$work/vdata"
+[[ $(ls "$work/vdata/images" | wc -l) -eq 3 ]] || fail "dataset --victims: not 3 images"
+expect_exit 0 "eval-det on what dataset --victims wrote" "$rescue" eval-det --no-hog \
+  --model "$assets/models/victim_detector.pt" --data "$work/vdata"
+grep -q "detector  AP50" "$work/stdout" || fail "eval-det printed no score: $(cat "$work/stdout")"
 expect_exit 2 "eval-seg with damaged weights" "$rescue" eval-seg --model "$work/robot.yaml" \
   --data "$work/robot.yaml"
 grep -q "robot.yaml.json: no manifest" "$work/stderr" || fail "manifest error: $(cat "$work/stderr")"

@@ -35,6 +35,12 @@ TEST(Mission, SmallArenaCompletesItsRoute) {
   EXPECT_LT(r["odometry"]["position_error_m"].get<double>(), 0.35);
   // The route shows the camera every victim (from the label image: what a detector could see).
   EXPECT_EQ(r["victims_in_view"]["seen"], r["victims_in_view"]["total"]);
+  // The shipped detector finds and places them (issue 6's targets: every victim, within 0.3 m,
+  // at most one false victim).
+  const nlohmann::json& v = r["victims"];
+  EXPECT_EQ(v["found"], v["true_count"]) << v.dump(2);
+  EXPECT_LE(v["false_victims"].get<int>(), 1) << v.dump(2);
+  EXPECT_LE(v["max_error_m"].get<double>(), 0.3) << v.dump(2);
   for (const char* key : {"arena", "seed", "sim_time_s", "wall_time_s", "real_time_factor",
                           "frames", "distance_m", "route_completed", "final_pose"}) {
     EXPECT_TRUE(r.contains(key)) << key;
@@ -56,8 +62,9 @@ TEST(Mission, ReportIsWrittenAtomicallyIntoTheArenaFolder) {
     files.insert(entry.path().filename().string());
   }
   // The report and the metric map's exports; no temporary file may be left behind.
-  EXPECT_EQ(files, (std::set<std::string>{"report.json", "metric_map.grid", "metric_map.bt",
-                                          "metric_map_occupied.ply", "metric_map_top.png"}));
+  EXPECT_EQ(files,
+            (std::set<std::string>{"report.json", "metric_map.grid", "metric_map.bt",
+                                   "metric_map_occupied.ply", "metric_map_top.png", "victims"}));
   std::filesystem::remove_all(options.out_dir);
 }
 

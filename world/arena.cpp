@@ -8,7 +8,15 @@
 namespace rescue {
 
 std::string_view victim_pose_name(VictimPose pose) {
-  return pose == VictimPose::lying ? "lying" : "sitting";
+  switch (pose) {
+    case VictimPose::lying:
+      return "lying";
+    case VictimPose::sitting:
+      return "sitting";
+    case VictimPose::curled:
+      return "curled";
+  }
+  return "lying";
 }
 
 std::vector<Eigen::Vector2d> footprint_corners(const Eigen::Vector2d& at_m,

@@ -39,14 +39,15 @@ struct FlatRampElement {
 
 using ArenaElement = std::variant<WallElement, InclinedRampElement, FlatRampElement>;
 
-enum class VictimPose { lying, sitting };
+enum class VictimPose { lying, sitting, curled };
 
 struct VictimPlacement {
   Eigen::Vector2d at_m;
-  double heading_deg = 0.0;  // lying: towards the head; sitting: the way the figure faces
+  double heading_deg = 0.0;  // lying, curled: towards the head; sitting: the way it faces
   VictimPose pose = VictimPose::lying;
   std::optional<double> z_m;  // absent: placed on the surface below
   double height_m = 0.8;      // standing height of the figure (NIST arenas use dolls)
+  std::optional<int> look;    // clothing and skin colours (absent: from the victim's index)
   bool operator==(const VictimPlacement&) const = default;
 };
 

@@ -127,11 +127,18 @@ VictimPlacement read_victim(FieldReader r, const Arena& arena) {
     victim.pose = VictimPose::lying;
   } else if (pose == "sitting") {
     victim.pose = VictimPose::sitting;
+  } else if (pose == "curled") {
+    victim.pose = VictimPose::curled;
   } else {
-    r.fail("pose", "expected lying or sitting, got '" + pose + "'");
+    r.fail("pose", "expected lying, sitting or curled, got '" + pose + "'");
   }
   if (r.has("z")) victim.z_m = r.number("z");
   victim.height_m = r.positive_or("height", 0.8);
+  if (r.has("look")) {
+    const int look = r.integer("look");
+    if (look < 0) r.fail("look", "expected an integer >= 0, got " + std::to_string(look));
+    victim.look = look;
+  }
   r.finish();
   require_inside(r, "at", arena, victim.at_m);
   return victim;
@@ -305,6 +312,7 @@ std::string arena_to_yaml(const Arena& arena) {
     out << "  - {at: " << vec(v.at_m) << ", heading: " << num(v.heading_deg)
         << ", pose: " << victim_pose_name(v.pose) << ", height: " << num(v.height_m);
     if (v.z_m) out << ", z: " << num(*v.z_m);
+    if (v.look) out << ", look: " << *v.look;
     out << "}\n";
   }
   out << "robot: {at: " << vec(arena.robot.at_m) << ", heading: " << num(arena.robot.heading_deg)

@@ -229,6 +229,8 @@ Arena generate_arena(const ArenaGenOptions& options) {
   // Victims in dead ends: floor cells with one open floor neighbour, so that the rest of the
   // floor stays connected without them. The route stops beside them.
   const int victims = std::min(6, 2 + cells / 12);
+  // Their looks come from a stream of their own, so that the layout does not depend on them.
+  Rng looks(derive_seed(options.seed, "arena-gen-victims"));
   for (int i = 0, attempts = 0; i < victims && attempts < 400; ++attempts) {
     const int x = uniform_int(rng, 0, nx - 1), y = uniform_int(rng, 0, ny - 1);
     if (!free_cell(x, y)) continue;
@@ -244,6 +246,9 @@ Arena generate_arena(const ArenaGenOptions& options) {
         centre(x, y) + Eigen::Vector2d(0.3 * (rng.uniform() - 0.5), 0.3 * (rng.uniform() - 0.5));
     v.heading_deg = std::round(360.0 * rng.uniform()) - 180.0;
     v.pose = rng.uniform() < 0.5 ? VictimPose::lying : VictimPose::sitting;
+    if (looks.uniform() < 0.3) v.pose = VictimPose::curled;
+    v.height_m = std::round(100.0 * (0.65 + 0.35 * looks.uniform())) / 100.0;
+    v.look = int(looks.next_u64() % 72);
     arena.victims.push_back(v);
     ++i;
   }

@@ -52,6 +52,20 @@ std::vector<FigurePart> unit_parts(VictimPose pose, Color clothing, Color skin, 
       parts.push_back(
           capsule(V(0.0, side * 0.07, 0.065), V(-0.45, side * 0.10, 0.06), 0.06, trousers));
     }
+  } else if (pose == VictimPose::curled) {  // on its side facing -y, knees drawn up
+    torso_centre = V(0.14, 0, 0.13);
+    parts.push_back(box(torso_centre, V(0.14, 0.075, 0.12), clothing));
+    parts.push_back(sphere(V(0.37, -0.03, 0.12), 0.085, skin));
+    // The legs lie one on the other: hip to knee forward (-y), knee to foot back.
+    for (double z : {0.06, 0.17}) {
+      parts.push_back(capsule(V(0.0, 0, z), V(0.10, -0.24, z), 0.06, trousers));
+      parts.push_back(capsule(V(0.10, -0.24, z), V(-0.16, -0.26, z), 0.055, trousers));
+    }
+    // The upper arm reaches towards the knees, the lower one lies under the head.
+    parts.push_back(capsule(V(0.25, -0.04, 0.22), V(0.22, -0.24, 0.14), 0.04, clothing));
+    parts.push_back(sphere(V(0.21, -0.27, 0.12), 0.04, skin));
+    parts.push_back(capsule(V(0.25, 0.0, 0.045), V(0.40, -0.17, 0.045), 0.04, clothing));
+    parts.push_back(sphere(V(0.43, -0.19, 0.045), 0.04, skin));
   } else {  // sitting on the ground, legs stretched towards +x, back upright
     torso_centre = V(-0.05, 0, 0.30);
     parts.push_back(box(torso_centre, V(0.08, 0.12, 0.16), clothing));
@@ -70,11 +84,13 @@ std::vector<FigurePart> unit_parts(VictimPose pose, Color clothing, Color skin, 
 }  // namespace
 
 VictimFigure build_victim_figure(const VictimPlacement& placement, double ground_z_m, int index) {
-  const auto i = static_cast<size_t>(index);
+  // Looks 0-71 are the 72 combinations of clothing (look % 6), skin tone and trousers; looks
+  // next to each other differ in all three.
+  const auto look = static_cast<size_t>(placement.look.value_or(index));
   Eigen::Vector3d torso_local;
   std::vector<FigurePart> local =
-      unit_parts(placement.pose, kClothing[i % kClothing.size()], kSkin[(i / 2) % kSkin.size()],
-                 kTrousers[i % kTrousers.size()], torso_local);
+      unit_parts(placement.pose, kClothing[look % 6], kSkin[(look / 6 + look) % 4],
+                 kTrousers[(look / 24 + look) % 3], torso_local);
   const double scale = placement.height_m;
   VictimFigure figure;
   figure.T_world_figure = make_transform(

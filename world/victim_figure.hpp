@@ -29,8 +29,8 @@ struct VictimFigure {
   Eigen::Vector3d box_half_extents_m;  // in the figure frame
 };
 
-// Builds the figure of victim number `index` standing on `ground_z_m`; clothing and skin colours
-// vary with the index so that neighbouring victims look different.
+// Builds the figure of victim number `index` standing on `ground_z_m`; its colours come from the
+// placement's look, else from the index, so that neighbouring victims look different.
 VictimFigure build_victim_figure(const VictimPlacement& placement, double ground_z_m, int index);
 
 // True when a point (world frame, m) lies inside one of the figure's parts as drawn (within

@@ -1,0 +1,189 @@
+#include "perception/victim_locator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rescue {
+
+std::optional<Location> locate_detection(const Box2& box, const DepthImage& depth,
+                                         const CameraIntrinsics& k, const Transform& T_world_camera,
+                                         const LocateOptions& o) {
+  const float mx = 0.5f * float(1.0 - o.inner_share) * box.width();
+  const float my = 0.5f * float(1.0 - o.inner_share) * box.height();
+  const int u0 = std::max(0, int(std::floor(box.x0 + mx)));
+  const int u1 = std::min(depth.width, int(std::ceil(box.x1 - mx)));
+  const int v0 = std::max(0, int(std::floor(box.y0 + my)));
+  const int v1 = std::min(depth.height, int(std::ceil(box.y1 - my)));
+  struct Point {
+    Eigen::Vector3d world;
+    double range;
+  };
+  std::vector<Point> points;
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const float z = depth.at(u, v);
+      if (!(z > 0.0f)) continue;
+      const Eigen::Vector3d p = k.back_project(u, v, z);
+      points.push_back({T_world_camera * p, p.norm()});
+    }
+  }
+  // Mostly without depth: the victim is nearer than the camera's minimum range or beyond its
+  // maximum, and the pixels that have depth belong to something else.
+  const int pixels = std::max(0, u1 - u0) * std::max(0, v1 - v0);
+  if (int(points.size()) < o.min_points || double(points.size()) < o.min_valid_share * pixels)
+    return std::nullopt;
+  // The floor: points near the lowest ones in the box (the 5th percentile, against noise).
+  std::vector<double> heights;
+  for (const Point& p : points) heights.push_back(p.world.z());
+  std::nth_element(heights.begin(), heights.begin() + std::ptrdiff_t(heights.size() / 20),
+                   heights.end());
+  const double floor_z = heights[heights.size() / 20];
+  std::erase_if(points, [&](const Point& p) { return p.world.z() < floor_z + o.floor_margin_m; });
+  if (int(points.size()) < o.min_points) return std::nullopt;
+  // The victim: the densest band of ranges (occluders in front and walls behind are other
+  // bands, the figure the largest one in its own box).
+  std::sort(points.begin(), points.end(),
+            [](const Point& a, const Point& b) { return a.range < b.range; });
+  std::vector<size_t> counts(points.size());
+  size_t most = 0;
+  for (size_t first = 0, last = 0; first < points.size(); ++first) {
+    while (last < points.size() && points[last].range <= points[first].range + o.band_m) ++last;
+    counts[first] = last - first;
+    most = std::max(most, counts[first]);
+  }
+  // The nearest band holding at least near_band_share of the fullest one's points: a wall
+  // seen around a sitting figure may fill more of its box than the figure does.
+  size_t best_first = 0, best_count = 0;
+  for (size_t first = 0; first < points.size(); ++first) {
+    if (double(counts[first]) < o.near_band_share * double(most)) continue;
+    // The fullest band starting within one band depth of the first good one.
+    best_first = first;
+    best_count = counts[first];
+    for (size_t next = first + 1;
+         next < points.size() && points[next].range <= points[first].range + o.band_m; ++next) {
+      if (counts[next] > best_count) best_count = counts[next], best_first = next;
+    }
+    break;
+  }
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (size_t i = best_first; i < best_first + best_count; ++i) sum += points[i].world;
+  const int n = int(best_count);
+  if (n < o.min_points) return std::nullopt;
+  Location location;
+  location.position_m = sum / n;
+  location.range_m = points[best_first].range;
+  location.points = n;
+  Eigen::Vector3d view = location.position_m - T_world_camera.translation();
+  view.z() = 0;
+  if (view.norm() > 1e-6) location.position_m += o.surface_to_centre_m * view.normalized();
+  return location;
+}
+
+double observation_weight(const Detection& d, const Location& location, int width, int height) {
+  const float margin = 2.0f;  // pixels
+  const bool cut = d.box.x0 < margin || d.box.y0 < margin || d.box.x1 > float(width) - margin ||
+                   d.box.y1 > float(height) - margin;
+  return double(d.score) * (cut ? 0.1 : 1.0) / std::max(1.0, location.range_m);
+}
+
+namespace {
+
+double horizontal_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return (a.head<2>() - b.head<2>()).norm();
+}
+
+void absorb(TrackedVictim& into, const TrackedVictim& other) {
+  const double w = into.weight + other.weight;
+  into.position_m = (into.weight * into.position_m + other.weight * other.position_m) / w;
+  into.weight = w;
+  if (other.best_score > into.best_score) {
+    into.best_score = other.best_score;
+    into.best = other.best;
+  }
+  into.frames.insert(into.frames.end(), other.frames.begin(), other.frames.end());
+  std::sort(into.frames.begin(), into.frames.end());
+  into.frames.erase(std::unique(into.frames.begin(), into.frames.end()), into.frames.end());
+}
+
+}  // namespace
+
+VictimTracker::VictimTracker(const TrackerOptions& options) : options_(options) {}
+
+void VictimTracker::add(const VictimObservation& o) {
+  ++observations_;
+  TrackedVictim single;
+  single.position_m = o.location.position_m;
+  single.weight = std::max(1e-3, o.weight > 0 ? o.weight : double(o.detection.score));
+  single.best_score = o.detection.score;
+  single.best = o;
+  single.frames = {o.frame};
+  TrackedVictim* nearest = nullptr;
+  double best = options_.merge_radius_m;
+  for (TrackedVictim& t : tracks_) {
+    const double d = horizontal_distance(t.position_m, o.location.position_m);
+    if (d <= best) best = d, nearest = &t;
+  }
+  if (nearest) {
+    absorb(*nearest, single);
+  } else {
+    tracks_.push_back(std::move(single));
+  }
+}
+
+std::vector<TrackedVictim> VictimTracker::victims() const {
+  std::vector<TrackedVictim> merged = tracks_;
+  // Tracks that drifted together are one victim: merge the nearest pair until none is close.
+  for (;;) {
+    size_t a = 0, b = 0;
+    double best = options_.merge_radius_m;
+    for (size_t i = 0; i < merged.size(); ++i)
+      for (size_t j = i + 1; j < merged.size(); ++j) {
+        const double d = horizontal_distance(merged[i].position_m, merged[j].position_m);
+        if (d <= best) best = d, a = i, b = j;
+      }
+    if (a == b) break;
+    absorb(merged[a], merged[b]);
+    merged.erase(merged.begin() + std::ptrdiff_t(b));
+  }
+  std::erase_if(merged, [&](const TrackedVictim& t) {
+    return int(t.frames.size()) < options_.min_observations;
+  });
+  return merged;
+}
+
+VictimScore score_victims(const std::vector<Eigen::Vector3d>& found,
+                          const std::vector<Eigen::Vector3d>& truth, double match_radius_m) {
+  VictimScore s;
+  s.true_count = int(truth.size());
+  struct Pair {
+    double d;
+    int f, t;
+  };
+  std::vector<Pair> pairs;
+  for (size_t f = 0; f < found.size(); ++f)
+    for (size_t t = 0; t < truth.size(); ++t) {
+      const double d = horizontal_distance(found[f], truth[t]);
+      if (d <= match_radius_m) pairs.push_back({d, int(f), int(t)});
+    }
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const Pair& a, const Pair& b) { return a.d < b.d; });
+  std::vector<bool> f_used(found.size(), false), t_used(truth.size(), false);
+  for (const Pair& p : pairs) {
+    if (f_used[size_t(p.f)] || t_used[size_t(p.t)]) continue;
+    f_used[size_t(p.f)] = t_used[size_t(p.t)] = true;
+    s.matches.push_back({p.f, p.t, p.d});
+  }
+  std::sort(s.matches.begin(), s.matches.end(),
+            [](const VictimMatch& a, const VictimMatch& b) { return a.truth < b.truth; });
+  s.found = int(s.matches.size());
+  for (size_t f = 0; f < found.size(); ++f)
+    if (!f_used[f]) s.unmatched_found.push_back(int(f));
+  s.false_victims = int(s.unmatched_found.size());
+  for (const VictimMatch& m : s.matches) {
+    s.mean_error_m += m.error_m / std::max(1, s.found);
+    s.max_error_m = std::max(s.max_error_m, m.error_m);
+  }
+  return s;
+}
+
+}  // namespace rescue

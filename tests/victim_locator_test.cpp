@@ -1,0 +1,159 @@
+// Victims placed in the world from rendered frames, merged across frames and scored.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "app/det_dataset_cmd.hpp"
+#include "app/simulation.hpp"
+#include "app/victim_mapper.hpp"
+#include "perception/instance_boxes.hpp"
+#include "perception/victim_locator.hpp"
+#include "test_scenes.hpp"
+#include "world/arena_file.hpp"
+#include "world/arena_gen.hpp"
+
+namespace rescue {
+namespace {
+
+// The truth box of instance `instance` in a label image, as a detector would give it.
+Box2 truth_box(const LabelImage& labels, int instance) {
+  for (const InstanceBox& b : instance_boxes(labels, SemanticClass::victim, 1)) {
+    if (b.instance == instance)
+      return {float(b.u_min), float(b.v_min), float(b.u_max + 1), float(b.v_max + 1)};
+  }
+  ADD_FAILURE() << "instance " << instance << " not in view";
+  return {};
+}
+
+double horizontal(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return (a.head<2>() - b.head<2>()).norm();
+}
+
+class VictimAhead : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(VictimAhead, IsPlacedWithinATenthOfAMetre) {
+  const Arena arena =
+      parse_arena(std::string("format: rescue-arena/1\nname: v\nsize: [8, 6]\n"
+                              "victims:\n  - {at: [3.2, 3.0], heading: 60, pose: ") +
+                      GetParam() + "}\nrobot: {at: [1.0, 3.0], heading: 0}\ngoal: [7, 3]\n",
+                  "v");
+  RobotParams params = test::p3at_params();
+  params.camera.noise.enabled = false;
+  Simulation sim(arena, params, SimulationOptions{});
+  CameraFrame frame;
+  RgbdCamera camera(params.camera, Rng(1));
+  camera.capture(*sim.renderer(), sim.robot().T_world_body(), 0.0, RenderMode::color_depth_label,
+                 frame);
+  const VictimTruth& victim = sim.model().victims[0];
+  const auto at = locate_detection(truth_box(frame.labels, victim.instance), frame.depth,
+                                   camera.intrinsics(), frame.T_world_camera);
+  ASSERT_TRUE(at.has_value());
+  // 0.1 m: the bound for a victim in plain view from 2.2 m.
+  EXPECT_LT(horizontal(at->position_m, victim_centre(victim)), 0.1) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Poses, VictimAhead, ::testing::Values("lying", "sitting", "curled"));
+
+TEST(LocateDetection, ABoxWithoutDepthIsNotPlaced) {
+  DepthImage depth(64, 48, 0.0f);  // nothing in range
+  const CameraIntrinsics k = CameraIntrinsics::from_fov(64, 48, 58, 45);
+  EXPECT_FALSE(locate_detection({10, 10, 40, 30}, depth, k, Transform::Identity()).has_value());
+}
+
+// Over many random views of generated arenas (truth boxes, noisy depth as the robot's), the
+// placement error stays small; the figures are printed for tuning LocateOptions.
+TEST(LocateDetection, ViewsOfGeneratedArenasArePlacedClosely) {
+  std::vector<double> errors;
+  int unlocated = 0;
+  for (std::uint64_t seed : {3000, 3001, 3002}) {
+    ArenaGenOptions gen;
+    gen.seed = seed;
+    const Arena arena = generate_arena(gen);
+    const ArenaModel model = compile_arena(arena);
+    VictimViewOptions views;
+    views.views = 40;
+    views.seed = seed;
+    render_victim_views(arena, test::p3at_params(), views, [&](const VictimView& view) {
+      const CameraIntrinsics k = CameraIntrinsics::from_fov(
+          view.frame.depth.width, view.frame.depth.height, test::p3at_params().camera.hfov_deg,
+          test::p3at_params().camera.vfov_deg);
+      for (size_t b = 0; b < view.truth.boxes.size(); ++b) {
+        const auto at =
+            locate_detection(view.truth.boxes[b], view.frame.depth, k, view.frame.T_world_camera);
+        if (!at) {
+          ++unlocated;
+          continue;
+        }
+        errors.push_back(
+            horizontal(at->position_m, victim_centre(model.victims[size_t(view.victim_index[b])])));
+      }
+    });
+  }
+  ASSERT_GT(errors.size(), 30u);
+  std::sort(errors.begin(), errors.end());
+  const double median = errors[errors.size() / 2], p90 = errors[errors.size() * 9 / 10];
+  std::printf(
+      "placement error over %zu boxes (%d unlocated): median %.3f m, 90th %.3f m, max %.3f m\n",
+      errors.size(), unlocated, median, p90, errors.back());
+  // Single views, many of victims half hidden or cut by the image's edge (the mission averages
+  // many views): measured 0.146 m median and 0.236 m for nine in ten; bounds with a margin.
+  EXPECT_LT(median, 0.2);
+  EXPECT_LT(p90, 0.3);
+}
+
+VictimObservation observation(double x, double y, float score, std::int64_t frame) {
+  VictimObservation o;
+  o.detection.score = score;
+  o.frame = frame;
+  o.location.position_m = Eigen::Vector3d(x, y, 0.2);
+  return o;
+}
+
+TEST(VictimTracker, OneVictimSeenManyTimesIsOne) {
+  VictimTracker tracker;
+  Rng rng(5);
+  for (int i = 0; i < 40; ++i)
+    tracker.add(observation(2 + 0.12 * rng.normal(), 3 + 0.12 * rng.normal(), 0.9f, i));
+  const auto victims = tracker.victims();
+  ASSERT_EQ(victims.size(), 1u);
+  EXPECT_EQ(victims[0].frames.size(), 40u);
+  EXPECT_NEAR(victims[0].position_m.x(), 2.0, 0.06);  // mean of 40: sigma 0.12 / sqrt(40)
+  EXPECT_NEAR(victims[0].position_m.y(), 3.0, 0.06);
+}
+
+TEST(VictimTracker, TwoNearbyVictimsStayApart) {
+  VictimTracker tracker;
+  Rng rng(6);
+  for (int i = 0; i < 30; ++i) {
+    tracker.add(observation(2 + 0.08 * rng.normal(), 3 + 0.08 * rng.normal(), 0.8f, i));
+    tracker.add(observation(2.9 + 0.08 * rng.normal(), 3 + 0.08 * rng.normal(), 0.8f, i));
+  }
+  const auto victims = tracker.victims();
+  ASSERT_EQ(victims.size(), 2u);
+  EXPECT_NEAR(std::abs(victims[0].position_m.x() - victims[1].position_m.x()), 0.9, 0.1);
+}
+
+TEST(VictimTracker, AFewStrayDetectionsAreNoVictim) {
+  VictimTracker tracker;
+  for (int i = 0; i < 10; ++i) tracker.add(observation(1, 1, 0.9f, i));
+  tracker.add(observation(5, 5, 0.9f, 3));
+  tracker.add(observation(5, 5, 0.9f, 4));  // two frames: below min_observations (3)
+  EXPECT_EQ(tracker.victims().size(), 1u);
+  EXPECT_EQ(tracker.tracks().size(), 2u);
+}
+
+TEST(ScoreVictims, PairsNearestFirstAndCountsTheRest) {
+  const std::vector<Eigen::Vector3d> truth = {{0, 0, 0}, {1, 0, 0}, {5, 5, 0}};
+  const std::vector<Eigen::Vector3d> found = {{0.9, 0.1, 0}, {0.2, 0, 0}, {3, 3, 0}, {1.2, 0, 0}};
+  const VictimScore s = score_victims(found, truth, 0.5);
+  EXPECT_EQ(s.true_count, 3);
+  EXPECT_EQ(s.found, 2);
+  EXPECT_EQ(s.false_victims, 2);  // (3, 3) near nothing; (1.2, 0) second to (0.9, 0.1)
+  EXPECT_NEAR(s.max_error_m, 0.2, 1e-9);
+  EXPECT_NEAR(s.mean_error_m, (0.2 + std::hypot(0.1, 0.1)) / 2, 1e-9);
+}
+
+}  // namespace
+}  // namespace rescue
