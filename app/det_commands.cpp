@@ -105,26 +105,22 @@ void run_eval_det(const EvalDetOptions& o) {
     std::vector<ImageTruth> truths;
     load_victim_images(dir, images, truths);
     std::printf("%s: %zu images\n", dir.string().c_str(), images.size());
-    if (detector) {
+    // Runs `detect` on every image, prints its scores at `threshold` and its time per image.
+    auto score = [&](const char* who, float threshold, const auto& detect) {
       std::vector<std::vector<Detection>> found;
       const auto t0 = std::chrono::steady_clock::now();
-      for (const ColorImage& image : images) found.push_back(detector->detect(image, 0.01f));
+      for (const ColorImage& image : images) found.push_back(detect(image));
       const double ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      const DetectionScores s =
-          score_detections(found, truths, 0.5f, detector->config().score_threshold);
-      print_scores("detector", s, ms / double(std::max<size_t>(1, images.size())));
-    }
-    if (o.hog) {
-      std::vector<std::vector<Detection>> found;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (const ColorImage& image : images) found.push_back(hog_detect(hog, image));
-      const double ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      // HOG's operating point: a positive SVM margin.
-      print_scores("HOG", score_detections(found, truths, 0.5f, 0.5f),
+      print_scores(who, score_detections(found, truths, 0.5f, threshold),
                    ms / double(std::max<size_t>(1, images.size())));
+    };
+    if (detector) {
+      score("detector", detector->config().score_threshold,
+            [&](const ColorImage& image) { return detector->detect(image, 0.01f); });
     }
+    // HOG's operating point: a positive SVM margin.
+    if (o.hog) score("HOG", 0.5f, [&](const ColorImage& image) { return hog_detect(hog, image); });
   }
 }
 

@@ -122,6 +122,10 @@ int main(int argc, char** argv) {
   mission_cmd->add_option("--det-model", mission.victims.model,
                           "Victim detector weights (default: assets/models/victim_detector.pt)");
   mission_cmd
+      ->add_option("--det-threshold", mission.victims.min_score,
+                   "Detections kept (default: the weights' operating threshold)")
+      ->check(CLI::Range(0.0, 1.0));
+  mission_cmd
       ->add_option("--det-every", mission.victims.every_n_frames,
                    "Run the detector on every N-th camera frame")
       ->check(CLI::PositiveNumber)

@@ -24,7 +24,7 @@ void VictimMapper::observe(const CameraFrame& frame, const CameraIntrinsics& int
                            const Transform& T_world_camera) {
   if (frame.color.empty() || frame.index % std::max(1, options_.every_n_frames) != 0) return;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<Detection> found = detector_.detect(frame.color);
+  const std::vector<Detection> found = detector_.detect(frame.color, options_.min_score);
   detect_ms_ +=
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   ++detector_runs_;
@@ -97,7 +97,7 @@ nlohmann::json VictimMapper::report(const ArenaModel& model) const {
           {"detector",
            {{"network", c.name},
             {"input", {c.input_width, c.input_height}},
-            {"score_threshold", c.score_threshold},
+            {"score_threshold", options_.min_score < 0 ? c.score_threshold : options_.min_score},
             {"every_n_frames", options_.every_n_frames},
             {"runs", detector_runs_},
             {"detections", detections_},

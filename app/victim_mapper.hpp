@@ -19,6 +19,7 @@ namespace rescue {
 struct VictimMapOptions {
   std::filesystem::path model;  // detector weights (the manifest beside them)
   int every_n_frames = 5;       // camera frames between two the detector runs on
+  float min_score = -1;         // detections kept; below 0: the weights' operating threshold
   LocateOptions locate;
   TrackerOptions tracker;
   double match_radius_m = 0.5;  // a found victim this near a true one (horizontally) is it

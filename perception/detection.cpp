@@ -1,7 +1,6 @@
 #include "perception/detection.hpp"
 
 #include <algorithm>
-#include <numeric>
 
 namespace rescue {
 

@@ -248,7 +248,8 @@ std::vector<Detection> VictimDetector::detect(const ColorImage& image, float min
   const ColorImage* input = &image;
   if (factor > 1) {
     ColorImage& s = impl_->scaled;
-    s = ColorImage(c.input_width, c.input_height);
+    if (s.width != c.input_width || s.height != c.input_height)
+      s = ColorImage(c.input_width, c.input_height);
     const int n = factor * factor;
     for (int v = 0; v < s.height; ++v) {
       for (int u = 0; u < s.width; ++u) {
