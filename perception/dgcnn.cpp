@@ -349,19 +349,10 @@ TrainResult train_segmenter(const TrainOptions& o) {
   int first_epoch = 1;
   const std::filesystem::path ckpt = o.out.string() + ".ckpt";
   if (o.resume && std::filesystem::exists(ckpt)) {
-    torch::serialize::InputArchive archive;
-    archive.load_from(ckpt.string());
-    net->load(archive);
-    torch::serialize::InputArchive opt_archive;
-    archive.read("optimizer", opt_archive);
-    optimizer.load(opt_archive);
-    torch::Tensor epoch_t, best_t, best_epoch_t;
-    archive.read("epoch", epoch_t);
-    archive.read("best_miou", best_t);
-    archive.read("best_epoch", best_epoch_t);
-    first_epoch = int(epoch_t.item<int64_t>()) + 1;
-    result.best_val_mean_iou = best_t.item<double>();
-    result.best_epoch = int(best_epoch_t.item<int64_t>());
+    const TrainingProgress p = load_checkpoint(ckpt, net, optimizer);
+    first_epoch = p.epoch + 1;
+    result.best_val_mean_iou = p.best_score;
+    result.best_epoch = p.best_epoch;
   }
   const auto t_start = std::chrono::steady_clock::now();
   net->train();
@@ -372,13 +363,8 @@ TrainResult train_segmenter(const TrainOptions& o) {
     Rng rng(derive_seed(o.seed, "train-seg") + std::uint64_t(epoch));
     const double lr =
         o.lr_drop_epoch > 0 && epoch >= o.lr_drop_epoch ? 0.1 * o.learning_rate : o.learning_rate;
-    for (auto& group : optimizer.param_groups()) {
-      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-    }
-    std::vector<size_t> order(train.blocks.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    for (size_t i = order.size(); i > 1; --i)
-      std::swap(order[i - 1], order[size_t(rng.uniform() * double(i))]);
+    set_learning_rate(optimizer, lr);
+    const std::vector<size_t> order = shuffled_order(train.blocks.size(), rng);
     size_t steps = (order.size() + size_t(o.batch) - 1) / size_t(o.batch);
     if (o.max_steps_per_epoch > 0) steps = std::min(steps, size_t(o.max_steps_per_epoch));
     double loss_sum = 0;
@@ -401,13 +387,7 @@ TrainResult train_segmenter(const TrainOptions& o) {
       const torch::Tensor valid = y.ne(-100);
       correct += out.argmax(1).eq(y).logical_and(valid).sum().item<int64_t>();
       counted += valid.sum().item<int64_t>();
-      if (o.progress_bar) {
-        const int width = 30, done = int(double(width) * double(s + 1) / double(steps));
-        std::fprintf(stderr, "\repoch %d/%d [%s%s] %zu/%zu loss %.4f", epoch, o.epochs,
-                     std::string(size_t(done), '#').c_str(),
-                     std::string(size_t(width - done), '.').c_str(), s + 1, steps,
-                     loss_sum / double(s + 1));
-      }
+      if (o.progress_bar) print_progress(epoch, o.epochs, s + 1, steps, loss_sum / double(s + 1));
     }
     if (o.progress_bar) std::fprintf(stderr, "\n");
     const SegScores v = evaluate(net, val, points);
@@ -446,19 +426,7 @@ TrainResult train_segmenter(const TrainOptions& o) {
            {{"mean_iou", v.mean_iou}, {"overall_accuracy", v.overall_accuracy}, {"iou", iou}}}};
       save_weights(net, o.out, manifest);
     }
-    {
-      torch::serialize::OutputArchive archive;
-      net->save(archive);
-      torch::serialize::OutputArchive opt_archive;
-      optimizer.save(opt_archive);
-      archive.write("optimizer", opt_archive);
-      archive.write("epoch", torch::tensor(int64_t(epoch)));
-      archive.write("best_miou", torch::tensor(result.best_val_mean_iou, torch::kFloat64));
-      archive.write("best_epoch", torch::tensor(int64_t(result.best_epoch)));
-      const std::string tmp = ckpt.string() + ".tmp";
-      archive.save_to(tmp);
-      std::filesystem::rename(tmp, ckpt);
-    }
+    save_checkpoint(ckpt, net, optimizer, {epoch, result.best_val_mean_iou, result.best_epoch});
     if (o.on_epoch) {
       char line[256];
       std::snprintf(line, sizeof line,

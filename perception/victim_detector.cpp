@@ -519,19 +519,10 @@ DetectorTrainResult train_detector(DetectorTrainOptions o) {
   torch::optim::Adam optimizer(net->parameters(),
                                torch::optim::AdamOptions(o.learning_rate).weight_decay(5e-5));
   if (o.resume && std::filesystem::exists(ckpt)) {
-    torch::serialize::InputArchive archive;
-    archive.load_from(ckpt.string());
-    net->load(archive);
-    torch::serialize::InputArchive opt_archive;
-    archive.read("optimizer", opt_archive);
-    optimizer.load(opt_archive);
-    torch::Tensor epoch_t, best_t, best_epoch_t;
-    archive.read("epoch", epoch_t);
-    archive.read("best_ap", best_t);
-    archive.read("best_epoch", best_epoch_t);
-    first_epoch = int(epoch_t.item<int64_t>()) + 1;
-    result.best_val_ap = best_t.item<double>();
-    result.best_epoch = int(best_epoch_t.item<int64_t>());
+    const TrainingProgress p = load_checkpoint(ckpt, net, optimizer);
+    first_epoch = p.epoch + 1;
+    result.best_val_ap = p.best_score;
+    result.best_epoch = p.best_epoch;
   }
   const auto t_start = std::chrono::steady_clock::now();
   const int H = o.config.input_height / kStride, W = o.config.input_width / kStride;
@@ -545,12 +536,8 @@ DetectorTrainResult train_detector(DetectorTrainOptions o) {
     Rng rng(derive_seed(o.seed, "train-det") + std::uint64_t(epoch));
     const double lr =
         o.lr_drop_epoch > 0 && epoch >= o.lr_drop_epoch ? 0.1 * o.learning_rate : o.learning_rate;
-    for (auto& group : optimizer.param_groups())
-      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-    std::vector<size_t> order(o.train_images.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    for (size_t i = order.size(); i > 1; --i)
-      std::swap(order[i - 1], order[size_t(rng.uniform() * double(i))]);
+    set_learning_rate(optimizer, lr);
+    const std::vector<size_t> order = shuffled_order(o.train_images.size(), rng);
     size_t steps = order.size() / size_t(o.batch);
     if (steps == 0) steps = 1;
     if (o.max_steps_per_epoch > 0) steps = std::min(steps, size_t(o.max_steps_per_epoch));
@@ -594,13 +581,7 @@ DetectorTrainResult train_detector(DetectorTrainOptions o) {
       loss_sum += loss.item<double>();
       obj_sum += obj_loss.item<double>();
       box_sum += box_loss.item<double>();
-      if (o.progress_bar) {
-        const int width = 30, done = int(double(width) * double(s + 1) / double(steps));
-        std::fprintf(stderr, "\repoch %d/%d [%s%s] %zu/%zu loss %.4f", epoch, o.epochs,
-                     std::string(size_t(done), '#').c_str(),
-                     std::string(size_t(width - done), '.').c_str(), s + 1, steps,
-                     loss_sum / double(s + 1));
-      }
+      if (o.progress_bar) print_progress(epoch, o.epochs, s + 1, steps, loss_sum / double(s + 1));
     }
     if (o.progress_bar) std::fprintf(stderr, "\n");
     const DetectionScores val = evaluate(net, o.config, o.val_images, o.val_truths);
@@ -630,20 +611,10 @@ DetectorTrainResult train_detector(DetectorTrainOptions o) {
       save_weights(net, o.out, manifest);
     }
     {
-      torch::serialize::OutputArchive archive;
-      net->save(archive);
-      torch::serialize::OutputArchive opt_archive;
-      optimizer.save(opt_archive);
-      archive.write("optimizer", opt_archive);
       std::vector<float> anchors;
       for (const auto& a : o.config.anchors) anchors.push_back(a[0]), anchors.push_back(a[1]);
-      archive.write("anchors", torch::tensor(anchors).view({A, 2}));
-      archive.write("epoch", torch::tensor(int64_t(epoch)));
-      archive.write("best_ap", torch::tensor(result.best_val_ap, torch::kFloat64));
-      archive.write("best_epoch", torch::tensor(int64_t(result.best_epoch)));
-      const std::string tmp = ckpt.string() + ".tmp";
-      archive.save_to(tmp);
-      std::filesystem::rename(tmp, ckpt);
+      save_checkpoint(ckpt, net, optimizer, {epoch, result.best_val_ap, result.best_epoch},
+                      {{"anchors", torch::tensor(anchors).view({A, 2})}});
     }
     if (o.on_epoch) {
       char line[320];

@@ -126,6 +126,41 @@ TEST_F(DetectorFiles, MissingOrMismatchedWeightsAreClearErrors) {
   EXPECT_THROW(VictimDetector::load(dir_ / "w.pt"), ModelError);
 }
 
+TEST_F(DetectorFiles, TrainingSavesLoadableWeightsAndResumes) {
+  DetectorTrainOptions o;
+  ArenaGenOptions gen;
+  gen.seed = 1001;
+  VictimViewOptions views;
+  views.views = 12;
+  render_victim_views(generate_arena(gen), test::p3at_params(), views, [&](const VictimView& v) {
+    ImageTruth half;
+    for (const Box2& b : v.truth.boxes)
+      half.boxes.push_back({b.x0 / 2, b.y0 / 2, b.x1 / 2, b.y1 / 2});
+    o.train_images.push_back(downscale_half(v.frame.color));
+    o.train_truths.push_back(half);
+  });
+  o.val_images = o.train_images;
+  o.val_truths = o.train_truths;
+  o.out = dir_ / "det.pt";
+  o.epochs = 1;
+  o.batch = 4;
+  o.max_steps_per_epoch = 2;
+  const DetectorTrainResult first = train_detector(o);
+  EXPECT_EQ(first.best_epoch, 1);
+  const VictimDetector loaded = VictimDetector::load(o.out);
+  EXPECT_EQ(loaded.manifest()["epoch"], 1);
+  // Resume continues from the checkpoint: epoch 2 runs, epoch 1 is not repeated.
+  o.epochs = 2;
+  o.resume = true;
+  std::vector<std::string> lines;
+  o.on_epoch = [&](const std::string& line) { lines.push_back(line); };
+  const DetectorTrainResult second = train_detector(o);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].rfind("epoch 2/2", 0), 0u) << lines[0];
+  EXPECT_GE(second.best_epoch, 1);
+  EXPECT_EQ(VictimDetector::load(o.out).config().anchors, loaded.config().anchors);
+}
+
 // The shipped weights on a held-out generated arena (the test split's seeds): the views'
 // victims are found at IoU 0.5.
 TEST(ShippedDetector, FindsTheVictimsOfAHeldOutArena) {
