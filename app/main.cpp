@@ -47,6 +47,25 @@ void add_graph_options(CLI::App& cmd, rescue::TopologyOptions& topology) {
       ->capture_default_str();
 }
 
+// The training settings both networks share (TrainOptions, DetectorTrainOptions).
+template <typename Options>
+void add_training_options(CLI::App& cmd, Options& o, const char* batch_help) {
+  cmd.add_option("--epochs", o.epochs, "Epochs")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd.add_option("--batch", o.batch, batch_help)->check(CLI::PositiveNumber)->capture_default_str();
+  cmd.add_option("--lr", o.learning_rate, "Adam's learning rate")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_option("--lr-drop-epoch", o.lr_drop_epoch,
+                 "From this epoch on the learning rate is a tenth (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--seed", o.seed, "Seed")->capture_default_str();
+  cmd.add_option("--threads", o.threads, "libtorch threads")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_flag("--resume", o.resume, "Continue from OUT.ckpt");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -226,25 +245,7 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--config", train_config, "slim (the mission's) or published")
       ->check(CLI::IsMember({"slim", "published"}))
       ->capture_default_str();
-  train_cmd->add_option("--epochs", train.epochs, "Epochs")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  train_cmd->add_option("--batch", train.batch, "Blocks per step")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  train_cmd->add_option("--lr", train.learning_rate, "Adam's learning rate")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  train_cmd
-      ->add_option("--lr-drop-epoch", train.lr_drop_epoch,
-                   "From this epoch on the learning rate is a tenth (0: never)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  train_cmd->add_option("--seed", train.seed, "Seed")->capture_default_str();
-  train_cmd->add_option("--threads", train.threads, "libtorch threads")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  train_cmd->add_flag("--resume", train.resume, "Continue from OUT.ckpt");
+  add_training_options(*train_cmd, train, "Blocks per step");
 
   EvalSegOptions eval_seg;
   CLI::App* eval_cmd = app.add_subcommand(
@@ -271,25 +272,7 @@ int main(int argc, char** argv) {
   train_det_cmd
       ->add_option("--out", train_det.train.out, "Weights file to write (its manifest: FILE.json)")
       ->required();
-  train_det_cmd->add_option("--epochs", train_det.train.epochs, "Epochs")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  train_det_cmd->add_option("--batch", train_det.train.batch, "Images per step")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  train_det_cmd->add_option("--lr", train_det.train.learning_rate, "Adam's learning rate")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  train_det_cmd
-      ->add_option("--lr-drop-epoch", train_det.train.lr_drop_epoch,
-                   "From this epoch on the learning rate is a tenth (0: never)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  train_det_cmd->add_option("--seed", train_det.train.seed, "Seed")->capture_default_str();
-  train_det_cmd->add_option("--threads", train_det.train.threads, "libtorch threads")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  train_det_cmd->add_flag("--resume", train_det.train.resume, "Continue from OUT.ckpt");
+  add_training_options(*train_det_cmd, train_det.train, "Images per step");
 
   EvalDetOptions eval_det;
   bool eval_det_no_hog = false;
