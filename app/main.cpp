@@ -149,6 +149,12 @@ int main(int argc, char** argv) {
                    "Run the detector on every N-th camera frame")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  int torch_threads = mission.victims.threads;
+  mission_cmd
+      ->add_option("--torch-threads", torch_threads,
+                   "libtorch threads for the networks (DGCNN and the detector)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
 
   FrameDumpOptions frames;
   frames.arena_path = default_arena;
@@ -321,6 +327,7 @@ int main(int argc, char** argv) {
       mission.semantic_map = !no_semantic;
       mission.navigate = !no_navigate;
       mission.victim_search = !no_victims;
+      mission.semantic.threads = mission.victims.threads = torch_threads;
       mission.navigate_from_start = !from_route_end;
       mission.map.memory_budget_bytes = static_cast<size_t>(map_memory_mb * 1024.0 * 1024.0);
       const MissionResult result = run_mission(mission);

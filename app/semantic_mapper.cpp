@@ -160,6 +160,7 @@ nlohmann::json SemanticMapper::report(const OccupancyGrid& grid) const {
           {"voxels_without_prediction", unlabelled},
           {"points", cloud_.points().size()},
           {"segmentations", segmentations_},
+          {"threads", options_.threads},
           {"ms_per_segmentation", segmentations_ ? segment_ms_ / double(segmentations_) : 0.0}};
 }
 

@@ -25,7 +25,10 @@ struct SemanticMapOptions {
   // last segmentation.
   int min_new_points = 400;
   double min_growth = 0.5;
-  int threads = 2;
+  // libtorch threads. One: with two, the second contends with the renderer's threads on this
+  // 2-core machine and the detector took 13 ms per run instead of 6 (the mission as a whole
+  // 4.2x instead of 4.9x real time, small arena).
+  int threads = 1;
 };
 
 class SemanticMapper {

@@ -99,6 +99,7 @@ nlohmann::json VictimMapper::report(const ArenaModel& model) const {
             {"input", {c.input_width, c.input_height}},
             {"score_threshold", options_.min_score < 0 ? c.score_threshold : options_.min_score},
             {"every_n_frames", options_.every_n_frames},
+            {"threads", options_.threads},
             {"runs", detector_runs_},
             {"detections", detections_},
             {"unlocated_detections", tracker_.unlocated()},

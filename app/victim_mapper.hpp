@@ -23,7 +23,10 @@ struct VictimMapOptions {
   LocateOptions locate;
   TrackerOptions tracker;
   double match_radius_m = 0.5;  // a found victim this near a true one (horizontally) is it
-  int threads = 2;
+  // libtorch threads. One: with two, the second contends with the renderer's threads on this
+  // 2-core machine and the detector took 13 ms per run instead of 6 (the mission as a whole
+  // 4.2x instead of 4.9x real time, small arena).
+  int threads = 1;
 };
 
 class VictimMapper {

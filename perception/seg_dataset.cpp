@@ -159,11 +159,20 @@ void save_block_file(const std::filesystem::path& path, const BlockFile& file) {
   write_file_atomic(path, bytes);
 }
 
-BlockFile load_block_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+BlockFile load_block_file(const std::filesystem::path& given) {
+  // A data set's folder (what `rescue dataset --out` writes) stands for its blocks.bin.
+  std::error_code ec;
+  const bool folder = std::filesystem::is_directory(given, ec);
+  const std::filesystem::path path = folder ? given / "blocks.bin" : given;
   const auto fail = [&](const std::string& what) {
     return std::runtime_error(path.string() + ": " + what);
   };
+  if (folder && !std::filesystem::exists(path, ec)) {
+    throw std::runtime_error(
+        given.string() +
+        ": a folder without blocks.bin (expected a block file or a data set's folder)");
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw fail("cannot read the file");
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   size_t at = 0;

@@ -39,6 +39,27 @@ std::optional<Location> locate_detection(const Box2& box, const DepthImage& dept
                    heights.end());
   const double floor_z = heights[heights.size() / 20];
   std::erase_if(points, [&](const Point& p) { return p.world.z() < floor_z + o.floor_margin_m; });
+  // What lies behind the figure (a wall it sits against): the strip just above its box. Points
+  // as far as that, or nearly, are background, unless too few would be left.
+  std::vector<double> behind;
+  const int strip = std::max(2, int(o.background_strip_share * box.height()));
+  const int top = std::min(depth.height, int(std::floor(box.y0)));
+  for (int v = std::max(0, top - strip); v < top; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const float z = depth.at(u, v);
+      if (z > 0.0f) behind.push_back(k.back_project(u, v, z).norm());
+    }
+  }
+  if (int(behind.size()) >= o.min_points) {
+    std::nth_element(behind.begin(), behind.begin() + std::ptrdiff_t(behind.size() / 2),
+                     behind.end());
+    const double background = behind[behind.size() / 2] - o.background_margin_m;
+    const auto near = std::count_if(points.begin(), points.end(),
+                                    [&](const Point& p) { return p.range < background; });
+    if (near >= o.min_points) {
+      std::erase_if(points, [&](const Point& p) { return p.range >= background; });
+    }
+  }
   if (int(points.size()) < o.min_points) return std::nullopt;
   // The victim: the densest band of ranges (occluders in front and walls behind are other
   // bands, the figure the largest one in its own box).
@@ -65,17 +86,35 @@ std::optional<Location> locate_detection(const Box2& box, const DepthImage& dept
     }
     break;
   }
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (size_t i = best_first; i < best_first + best_count; ++i) sum += points[i].world;
   const int n = int(best_count);
   if (n < o.min_points) return std::nullopt;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (size_t i = best_first; i < best_first + best_count; ++i) sum += points[i].world;
+  const Eigen::Vector3d centroid = sum / n;
+  const Eigen::Vector3d camera = T_world_camera.translation();
   Location location;
-  location.position_m = sum / n;
+  location.position_m = centroid;
   location.range_m = points[best_first].range;
   location.points = n;
-  Eigen::Vector3d view = location.position_m - T_world_camera.translation();
-  view.z() = 0;
-  if (view.norm() > 1e-6) location.position_m += o.surface_to_centre_m * view.normalized();
+  Eigen::Vector2d along = (centroid - camera).head<2>();
+  if (along.norm() < 1e-6) return location;  // straight below the camera: no view direction
+  along.normalize();
+  const Eigen::Vector2d across(-along.y(), along.x());
+  // The middle of the visible extent in the view's horizontal frame.
+  std::vector<double> a, c;
+  for (size_t i = best_first; i < best_first + best_count; ++i) {
+    const Eigen::Vector2d d = (points[i].world - camera).head<2>();
+    a.push_back(d.dot(along));
+    c.push_back(d.dot(across));
+  }
+  const auto middle = [&](std::vector<double>& x) {
+    std::sort(x.begin(), x.end());
+    const auto at = [&](double q) { return x[size_t(std::lround(q * double(x.size() - 1)))]; };
+    return 0.5 * (at(o.extent_quantile) + at(1.0 - o.extent_quantile));
+  };
+  const Eigen::Vector2d xy =
+      camera.head<2>() + (middle(a) + o.surface_to_centre_m) * along + middle(c) * across;
+  location.position_m.head<2>() = xy;
   return location;
 }
 

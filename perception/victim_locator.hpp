@@ -20,8 +20,15 @@ struct LocateOptions {
   double floor_margin_m = 0.04;  // points this close above the box's lowest ones are floor
   double band_m = 0.4;           // the victim: a band of ranges this deep...
   double near_band_share = 0.5;  // ...the nearest with this share of the fullest band's points
+  // The background: the median range in a strip above the box, this share of its height tall;
+  // points within background_margin_m of it or beyond are not the victim.
+  double background_strip_share = 0.1;
+  double background_margin_m = 0.1;
   int min_points = 12;           // fewer: not located
   double min_valid_share = 0.5;  // fewer of the box's central pixels with depth: not located
+  // The visible extent's ends (along the view and across it): these quantiles of the band's
+  // points, past stray pixels.
+  double extent_quantile = 0.02;
   // The figure's centre lies about this far behind its visible surface (m, horizontally).
   double surface_to_centre_m = 0.1;
 };
@@ -34,9 +41,12 @@ struct Location {
 
 // Places a detection (box in the depth image's pixels) in the world: the valid depth pixels in
 // the box's centre are back-projected through T_world_camera; those just above the lowest
-// (the floor around the victim) are dropped, the densest band_m of the rest's ranges is the
-// victim (occluders in front and walls behind are other bands), and its centroid, pushed back
-// by surface_to_centre_m along the view, is the victim's position.
+// (the floor around the victim) are dropped, and so are those about as far as what the strip
+// just above the box shows (a wall behind the figure); the densest band_m of the rest's ranges is
+// the victim (occluders in front and walls behind are other bands), and the middle of its visible
+// extent (horizontally, along the view and across it), pushed back by surface_to_centre_m
+// along the view, is the victim's position. The extent, not the centroid: an upright torso
+// gives many more pixels than the legs stretched out on the floor.
 // nullopt when too few pixels have depth (the victim nearer or farther than the camera's range).
 std::optional<Location> locate_detection(const Box2& box, const DepthImage& depth,
                                          const CameraIntrinsics& intrinsics,

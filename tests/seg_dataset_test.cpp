@@ -141,6 +141,21 @@ TEST(SegDataset, BlockFilesRoundTripAndBadFilesAreRefused) {
   refused("format: rescue-arena/1\n", "not a rescue block file");
   refused(bytes + "x", "unexpected bytes");
   EXPECT_THROW(load_block_file(temp_path("missing.bin")), std::runtime_error);
+  // A data set's folder stands for its blocks.bin; a folder without one is refused by name.
+  const auto folder = temp_path("block_set");
+  std::filesystem::create_directories(folder);
+  save_block_file(folder / "blocks.bin", file);
+  EXPECT_EQ(load_block_file(folder).blocks.size(), file.blocks.size());
+  std::filesystem::remove_all(folder);
+  const auto empty = temp_path("no_blocks_here");
+  std::filesystem::create_directories(empty);
+  try {
+    load_block_file(empty);
+    ADD_FAILURE() << "accepted a folder without blocks.bin";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("without blocks.bin"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(empty);
   std::filesystem::remove(path);
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 
 #include "app/det_dataset_cmd.hpp"
 #include "app/simulation.hpp"
@@ -56,6 +57,36 @@ TEST_P(VictimAhead, IsPlacedWithinATenthOfAMetre) {
 
 INSTANTIATE_TEST_SUITE_P(Poses, VictimAhead, ::testing::Values("lying", "sitting", "curled"));
 
+// A figure sitting along a wall, seen from its side: the wall 0.3 m behind it shows between its
+// back and its knees within the range band, and only the strip above the box tells it apart.
+TEST(LocateDetection, AVictimAlongAWallIsPlacedInFrontOfIt) {
+  const Arena arena = parse_arena(
+      "format: rescue-arena/1\nname: v\nsize: [6, 4]\n"
+      "victims:\n  - {at: [3.0, 3.6], heading: 0, pose: sitting}\n"
+      "robot: {at: [3.0, 1.2], heading: 90}\ngoal: [5, 1]\n",
+      "v");
+  RobotParams params = test::p3at_params();
+  params.camera.noise.enabled = false;
+  Simulation sim(arena, params, SimulationOptions{});
+  CameraFrame frame;
+  RgbdCamera camera(params.camera, Rng(1));
+  camera.capture(*sim.renderer(), sim.robot().T_world_body(), 0.0, RenderMode::color_depth_label,
+                 frame);
+  const VictimTruth& victim = sim.model().victims[0];
+  const Box2 box = truth_box(frame.labels, victim.instance);
+  LocateOptions without;
+  without.background_margin_m = -1e3;  // nothing is as far as the background
+  const auto at = locate_detection(box, frame.depth, camera.intrinsics(), frame.T_world_camera);
+  const auto at_without =
+      locate_detection(box, frame.depth, camera.intrinsics(), frame.T_world_camera, without);
+  ASSERT_TRUE(at.has_value() && at_without.has_value());
+  const double error = horizontal(at->position_m, victim_centre(victim));
+  const double error_without = horizontal(at_without->position_m, victim_centre(victim));
+  std::printf("along a wall: %.3f m (%.3f m without the background strip)\n", error, error_without);
+  EXPECT_LT(error, 0.15);
+  EXPECT_LT(error, error_without);
+}
+
 TEST(LocateDetection, ABoxWithoutDepthIsNotPlaced) {
   DepthImage depth(64, 48, 0.0f);  // nothing in range
   const CameraIntrinsics k = CameraIntrinsics::from_fov(64, 48, 58, 45);
@@ -66,12 +97,19 @@ TEST(LocateDetection, ABoxWithoutDepthIsNotPlaced) {
 // placement error stays small; the figures are printed for tuning LocateOptions.
 TEST(LocateDetection, ViewsOfGeneratedArenasArePlacedClosely) {
   std::vector<double> errors;
+  std::map<std::string, std::vector<double>> by_pose;
   int unlocated = 0;
-  for (std::uint64_t seed : {3000, 3001, 3002}) {
+  // The same views fused per victim by the tracker.
+  std::vector<double> fused;
+  for (std::uint64_t seed = 3000; seed < 3012; ++seed) {
     ArenaGenOptions gen;
     gen.seed = seed;
     const Arena arena = generate_arena(gen);
     const ArenaModel model = compile_arena(arena);
+    TrackerOptions tracking;
+    tracking.min_observations = 2;
+    VictimTracker tracker(tracking);
+    std::int64_t frame = 0;
     VictimViewOptions views;
     views.views = 40;
     views.seed = seed;
@@ -86,10 +124,24 @@ TEST(LocateDetection, ViewsOfGeneratedArenasArePlacedClosely) {
           ++unlocated;
           continue;
         }
-        errors.push_back(
-            horizontal(at->position_m, victim_centre(model.victims[size_t(view.victim_index[b])])));
+        const VictimTruth& victim = model.victims[size_t(view.victim_index[b])];
+        errors.push_back(horizontal(at->position_m, victim_centre(victim)));
+        const VictimPose pose = arena.victims[size_t(victim.victim_index)].pose;
+        by_pose[std::string(victim_pose_name(pose))].push_back(errors.back());
+        Detection d;
+        d.box = view.truth.boxes[b];
+        d.score = 1.0f;
+        tracker.add({d, frame, 0.0, *at,
+                     observation_weight(d, *at, view.frame.depth.width, view.frame.depth.height)});
       }
+      ++frame;
     });
+    std::vector<Eigen::Vector3d> truth;
+    for (const VictimTruth& v : model.victims) truth.push_back(victim_centre(v));
+    std::vector<Eigen::Vector3d> found;
+    for (const TrackedVictim& v : tracker.victims()) found.push_back(v.position_m);
+    for (const VictimMatch& m : score_victims(found, truth, 0.5).matches)
+      fused.push_back(m.error_m);
   }
   ASSERT_GT(errors.size(), 30u);
   std::sort(errors.begin(), errors.end());
@@ -97,10 +149,25 @@ TEST(LocateDetection, ViewsOfGeneratedArenasArePlacedClosely) {
   std::printf(
       "placement error over %zu boxes (%d unlocated): median %.3f m, 90th %.3f m, max %.3f m\n",
       errors.size(), unlocated, median, p90, errors.back());
+  for (auto& [pose, e] : by_pose) {
+    std::sort(e.begin(), e.end());
+    std::printf("  %s: %zu boxes, median %.3f m, 90th %.3f m\n", pose.c_str(), e.size(),
+                e[e.size() / 2], e[e.size() * 9 / 10]);
+  }
+  std::sort(fused.begin(), fused.end());
+  ASSERT_FALSE(fused.empty());
+  double fused_mean = 0;
+  for (double e : fused) fused_mean += e / double(fused.size());
+  std::printf("fused per victim by the tracker: %zu victims, mean %.3f m, max %.3f m\n",
+              fused.size(), fused_mean, fused.back());
   // Single views, many of victims half hidden or cut by the image's edge (the mission averages
-  // many views): measured 0.146 m median and 0.236 m for nine in ten; bounds with a margin.
+  // many views), 12 held-out arenas: measured 0.113 m median and 0.254 m for nine in ten
+  // (0.120 and 0.263 with the band's centroid instead of its extent), fused per victim 0.098 m
+  // mean and 0.225 m at most (0.103 and 0.228); bounds with a margin.
   EXPECT_LT(median, 0.2);
   EXPECT_LT(p90, 0.3);
+  EXPECT_LT(fused_mean, 0.15);
+  EXPECT_LT(fused.back(), 0.3);
 }
 
 VictimObservation observation(double x, double y, float score, std::int64_t frame) {
