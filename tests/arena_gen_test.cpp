@@ -9,6 +9,7 @@
 #include "world/arena_file.hpp"
 #include "world/arena_gen.hpp"
 #include "world/arena_model.hpp"
+#include "world/victim_figure.hpp"
 
 namespace rescue {
 namespace {
@@ -51,7 +52,7 @@ TEST(ArenaGen, TheSameSeedGivesTheSameFileAndOtherSeedsDiffer) {
 }
 
 TEST(ArenaGen, ArenasAreValidAndTheirRoutesStayOnTheFloor) {
-  int inclines = 0, platforms = 0, walls = 0, victims = 0;
+  int inclines = 0, platforms = 0, walls = 0, victims = 0, boxes = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const double w = 4.8 + 1.2 * double(seed % 6), h = 3.6 + 1.2 * double(seed % 4);
     const Arena arena = generate_arena(options(seed, w, h));
@@ -86,12 +87,30 @@ TEST(ArenaGen, ArenasAreValidAndTheirRoutesStayOnTheFloor) {
       walls += std::holds_alternative<WallElement>(e);
     }
     victims += int(arena.victims.size());
+    // Victims' boxes (low walls) touch no figure: points through each wall's whole volume.
+    const ArenaModel model = compile_arena(arena);
+    for (const ArenaElement& e : arena.elements) {
+      const auto* wall = std::get_if<WallElement>(&e);
+      if (!wall || wall->height_m >= arena.wall_height_m) continue;
+      ++boxes;
+      const Eigen::Vector2d along = wall->to_m - wall->from_m;
+      const Eigen::Vector2d across = Eigen::Vector2d(-along.y(), along.x()).normalized();
+      for (double t = 0; t <= 1.0; t += 0.05)
+        for (double s : {-0.5, 0.0, 0.5})
+          for (double z = 0.02; z < wall->height_m; z += 0.05) {
+            const Eigen::Vector2d p = wall->from_m + t * along + s * wall->thickness_m * across;
+            for (const VictimTruth& v : model.victims)
+              ASSERT_FALSE(figure_contains(v.figure, {p.x(), p.y(), z}))
+                  << "a box wall cuts victim " << v.victim_index << " at " << p.transpose();
+          }
+    }
   }
   // Every kind of element turns up across the seeds.
   EXPECT_GT(inclines, 40);
   EXPECT_GT(platforms, 20);
   EXPECT_GT(walls, 40);
   EXPECT_GT(victims, 80);
+  EXPECT_GT(boxes, 10);  // about a third of victims in dead ends, where the figure clears it
 }
 
 TEST(ArenaGen, ARobotDrivesAGeneratedRouteToTheEnd) {

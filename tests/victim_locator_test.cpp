@@ -161,9 +161,9 @@ TEST(LocateDetection, ViewsOfGeneratedArenasArePlacedClosely) {
   std::printf("fused per victim by the tracker: %zu victims, mean %.3f m, max %.3f m\n",
               fused.size(), fused_mean, fused.back());
   // Single views, many of victims half hidden or cut by the image's edge (the mission averages
-  // many views), 12 held-out arenas: measured 0.113 m median and 0.254 m for nine in ten
-  // (0.120 and 0.263 with the band's centroid instead of its extent), fused per victim 0.098 m
-  // mean and 0.225 m at most (0.103 and 0.228); bounds with a margin.
+  // many views), 12 held-out arenas: measured 0.119 m median and 0.254 m for nine in ten, fused
+  // per victim 0.098 m mean and 0.225 m at most (before the victims' boxes: 0.113 and 0.255, or
+  // 0.120 and 0.263 with the band's centroid instead of its extent); bounds with a margin.
   EXPECT_LT(median, 0.2);
   EXPECT_LT(p90, 0.3);
   EXPECT_LT(fused_mean, 0.15);

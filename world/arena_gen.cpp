@@ -12,6 +12,7 @@ namespace rescue {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kVictimBoxShare = 0.35;  // of victims in a dead end
 
 enum class Cell : std::uint8_t { floor, incline, platform, victim };
 
@@ -229,8 +230,10 @@ Arena generate_arena(const ArenaGenOptions& options) {
   // Victims in dead ends: floor cells with one open floor neighbour, so that the rest of the
   // floor stays connected without them. The route stops beside them.
   const int victims = std::min(6, 2 + cells / 12);
-  // Their looks come from a stream of their own, so that the layout does not depend on them.
+  // Their looks come from a stream of their own, so that the layout does not depend on them,
+  // and their boxes from another.
   Rng looks(derive_seed(options.seed, "arena-gen-victims"));
+  Rng boxes(derive_seed(options.seed, "arena-gen-boxes"));
   for (int i = 0, attempts = 0; i < victims && attempts < 400; ++attempts) {
     const int x = uniform_int(rng, 0, nx - 1), y = uniform_int(rng, 0, ny - 1);
     if (!free_cell(x, y)) continue;
@@ -251,6 +254,23 @@ Arena generate_arena(const ArenaGenOptions& options) {
     v.look = int(looks.next_u64() % 72);
     arena.victims.push_back(v);
     ++i;
+    // Some lie in a box (NIST's voids): a low wall across half of their cell's one opening
+    // hides them from much of the floor beyond, where it clears the figure.
+    if (open_floor != 1 || boxes.uniform() >= kVictimBoxShare) continue;
+    int d = 0;
+    while (!(g.open(x, y, kDx[d], kDy[d]) && g.at(x + kDx[d], y + kDy[d]) == Cell::floor)) ++d;
+    const Eigen::Vector2d c = centre(x, y), out(kDx[d], kDy[d]), side(-kDy[d], kDx[d]);
+    const double half = boxes.uniform() < 0.5 ? -1.0 : 1.0;
+    WallElement box;
+    const Eigen::Vector2d from = c + 0.5 * kArenaCell * out;
+    const Eigen::Vector2d to = from + half * 0.5 * kArenaCell * side;
+    box.from_m = {mm(from.x()), mm(from.y())};
+    box.to_m = {mm(to.x()), mm(to.y())};
+    box.height_m = std::round(100.0 * (0.35 + 0.25 * boxes.uniform())) / 100.0;
+    box.thickness_m = arena.wall_thickness_m;
+    const double clearance = 0.5 * kArenaCell - (v.at_m - c).dot(out);
+    if (clearance < 0.55 * v.height_m + 0.5 * box.thickness_m + 0.05) continue;
+    arena.elements.push_back(box);
   }
 
   // The route: a depth-first tour of the floor cells from the start.
