@@ -101,20 +101,20 @@ std::optional<Location> locate_detection(const Box2& box, const DepthImage& dept
   along.normalize();
   const Eigen::Vector2d across(-along.y(), along.x());
   // The middle of the visible extent in the view's horizontal frame.
-  std::vector<double> a, c;
+  std::vector<double> along_m, across_m;
   for (size_t i = best_first; i < best_first + best_count; ++i) {
     const Eigen::Vector2d d = (points[i].world - camera).head<2>();
-    a.push_back(d.dot(along));
-    c.push_back(d.dot(across));
+    along_m.push_back(d.dot(along));
+    across_m.push_back(d.dot(across));
   }
   const auto middle = [&](std::vector<double>& x) {
     std::sort(x.begin(), x.end());
     const auto at = [&](double q) { return x[size_t(std::lround(q * double(x.size() - 1)))]; };
     return 0.5 * (at(o.extent_quantile) + at(1.0 - o.extent_quantile));
   };
-  const Eigen::Vector2d xy =
-      camera.head<2>() + (middle(a) + o.surface_to_centre_m) * along + middle(c) * across;
-  location.position_m.head<2>() = xy;
+  location.position_m.head<2>() = camera.head<2>() +
+                                  (middle(along_m) + o.surface_to_centre_m) * along +
+                                  middle(across_m) * across;
   return location;
 }
 

@@ -32,27 +32,41 @@ double horizontal(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return (a.head<2>() - b.head<2>()).norm();
 }
 
-class VictimAhead : public ::testing::TestWithParam<const char*> {};
+// The robot's first camera view (exact depth) of an arena file's text, with its first victim's
+// truth and box.
+struct FirstView {
+  CameraFrame frame;
+  CameraIntrinsics intrinsics;
+  VictimTruth victim;
+  Box2 box;
+};
 
-TEST_P(VictimAhead, IsPlacedWithinATenthOfAMetre) {
-  const Arena arena =
-      parse_arena(std::string("format: rescue-arena/1\nname: v\nsize: [8, 6]\n"
-                              "victims:\n  - {at: [3.2, 3.0], heading: 60, pose: ") +
-                      GetParam() + "}\nrobot: {at: [1.0, 3.0], heading: 0}\ngoal: [7, 3]\n",
-                  "v");
+FirstView first_view(const std::string& arena_text) {
+  const Arena arena = parse_arena(arena_text, "v");
   RobotParams params = test::p3at_params();
   params.camera.noise.enabled = false;
   Simulation sim(arena, params, SimulationOptions{});
-  CameraFrame frame;
   RgbdCamera camera(params.camera, Rng(1));
+  FirstView view;
   camera.capture(*sim.renderer(), sim.robot().T_world_body(), 0.0, RenderMode::color_depth_label,
-                 frame);
-  const VictimTruth& victim = sim.model().victims[0];
-  const auto at = locate_detection(truth_box(frame.labels, victim.instance), frame.depth,
-                                   camera.intrinsics(), frame.T_world_camera);
+                 view.frame);
+  view.intrinsics = camera.intrinsics();
+  view.victim = sim.model().victims[0];
+  view.box = truth_box(view.frame.labels, view.victim.instance);
+  return view;
+}
+
+class VictimAhead : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(VictimAhead, IsPlacedWithinATenthOfAMetre) {
+  const FirstView v =
+      first_view(std::string("format: rescue-arena/1\nname: v\nsize: [8, 6]\n"
+                             "victims:\n  - {at: [3.2, 3.0], heading: 60, pose: ") +
+                 GetParam() + "}\nrobot: {at: [1.0, 3.0], heading: 0}\ngoal: [7, 3]\n");
+  const auto at = locate_detection(v.box, v.frame.depth, v.intrinsics, v.frame.T_world_camera);
   ASSERT_TRUE(at.has_value());
   // 0.1 m: the issue's bound for a victim in plain view from 2.2 m.
-  EXPECT_LT(horizontal(at->position_m, victim_centre(victim)), 0.1) << GetParam();
+  EXPECT_LT(horizontal(at->position_m, victim_centre(v.victim)), 0.1) << GetParam();
 }
 
 INSTANTIATE_TEST_SUITE_P(Poses, VictimAhead, ::testing::Values("lying", "sitting", "curled"));
@@ -60,28 +74,18 @@ INSTANTIATE_TEST_SUITE_P(Poses, VictimAhead, ::testing::Values("lying", "sitting
 // A figure sitting along a wall, seen from its side: the wall 0.3 m behind it shows between its
 // back and its knees within the range band, and only the strip above the box tells it apart.
 TEST(LocateDetection, AVictimAlongAWallIsPlacedInFrontOfIt) {
-  const Arena arena = parse_arena(
+  const FirstView v = first_view(
       "format: rescue-arena/1\nname: v\nsize: [6, 4]\n"
       "victims:\n  - {at: [3.0, 3.6], heading: 0, pose: sitting}\n"
-      "robot: {at: [3.0, 1.2], heading: 90}\ngoal: [5, 1]\n",
-      "v");
-  RobotParams params = test::p3at_params();
-  params.camera.noise.enabled = false;
-  Simulation sim(arena, params, SimulationOptions{});
-  CameraFrame frame;
-  RgbdCamera camera(params.camera, Rng(1));
-  camera.capture(*sim.renderer(), sim.robot().T_world_body(), 0.0, RenderMode::color_depth_label,
-                 frame);
-  const VictimTruth& victim = sim.model().victims[0];
-  const Box2 box = truth_box(frame.labels, victim.instance);
+      "robot: {at: [3.0, 1.2], heading: 90}\ngoal: [5, 1]\n");
   LocateOptions without;
   without.background_margin_m = -1e3;  // nothing is as far as the background
-  const auto at = locate_detection(box, frame.depth, camera.intrinsics(), frame.T_world_camera);
+  const auto at = locate_detection(v.box, v.frame.depth, v.intrinsics, v.frame.T_world_camera);
   const auto at_without =
-      locate_detection(box, frame.depth, camera.intrinsics(), frame.T_world_camera, without);
+      locate_detection(v.box, v.frame.depth, v.intrinsics, v.frame.T_world_camera, without);
   ASSERT_TRUE(at.has_value() && at_without.has_value());
-  const double error = horizontal(at->position_m, victim_centre(victim));
-  const double error_without = horizontal(at_without->position_m, victim_centre(victim));
+  const double error = horizontal(at->position_m, victim_centre(v.victim));
+  const double error_without = horizontal(at_without->position_m, victim_centre(v.victim));
   std::printf("along a wall: %.3f m (%.3f m without the background strip)\n", error, error_without);
   EXPECT_LT(error, 0.15);
   EXPECT_LT(error, error_without);
