@@ -10,7 +10,10 @@ add_library(rescue_app
   metric_mapper.cpp
   mission.cpp
   navigator.cpp
+  map_pictures.cpp
   octomap_export.cpp
+  progress_line.cpp
+  scenario.cpp
   seg_commands.cpp
   semantic_mapper.cpp
   seg_dataset_cmd.cpp

@@ -1,8 +1,10 @@
 #include "app/bench.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
+#include "app/mission.hpp"
 #include "app/simulation.hpp"
 #include "world/arena_file.hpp"
 
@@ -83,6 +85,35 @@ void run_bench(const BenchOptions& options) {
     std::printf("  (%lld camera frames at %d Hz, physics at %d Hz, controller at %d Hz)\n",
                 static_cast<long long>(sim.frames()), robot.camera.rate_hz, robot.tick_hz,
                 robot.controller.rate_hz);
+  }
+  if (options.full_mission) {
+    MissionOptions mission;
+    mission.arena_path = options.arena_path;
+    mission.robot_path = options.robot_path;
+    mission.write_files = false;
+    const nlohmann::json r = run_mission(mission).report;
+    char what[96];
+    std::snprintf(what, sizeof what, "full mission, %.0f s simulated (x real time)",
+                  r["sim_time_s"].get<double>());
+    print_row(what, r["real_time_factor"].get<double>(), "x", 10);
+    std::printf("  %.1f s wall; module rates (Hz):", r["wall_time_s"].get<double>());
+    for (const auto& [module, hz] : r["rates_hz"].items()) {
+      std::printf(" %s %g", module.c_str(), hz.get<double>());
+    }
+    std::printf("\n  %-22s %8s %10s %12s %8s\n", "module", "calls", "ms total", "ms per call",
+                "share");
+    std::vector<std::pair<double, std::string>> order;
+    for (const auto& [module, t] : r["timing"].items()) {
+      order.emplace_back(t["ms_total"].get<double>(), module);
+    }
+    std::sort(order.rbegin(), order.rend());
+    for (const auto& [ms, module] : order) {
+      const nlohmann::json& t = r["timing"][module];
+      std::printf("  %-22s %8lld %10.0f %12.3f %7.1f%%%s\n", module.c_str(),
+                  static_cast<long long>(t["calls"].get<std::int64_t>()), ms,
+                  t["ms_per_call"].get<double>(), 100.0 * t["share_of_wall"].get<double>(),
+                  t["thread"] == "second" ? "  (second thread)" : "");
+    }
   }
 }
 

@@ -11,6 +11,7 @@
 #include "app/frame_dump.hpp"
 #include "app/map_bench.hpp"
 #include "app/mission.hpp"
+#include "app/scenario.hpp"
 #include "app/seg_commands.hpp"
 #include "app/seg_dataset_cmd.hpp"
 #include "app/topology_cmd.hpp"
@@ -125,6 +126,26 @@ int main(int argc, char** argv) {
                    "The same for voxels the map calls occupied")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  mission_cmd
+      ->add_option("--map-every", mission.map.every_n_frames,
+                   "Insert every N-th camera frame into the metric map")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  mission_cmd
+      ->add_option("--points-every", mission.semantic.every_n_frames,
+                   "Add every N-th camera frame's points to the semantic map")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  mission_cmd
+      ->add_option("--segment-every", mission.semantic.segment_every_s,
+                   "Simulated seconds between two segmentation passes")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  mission_cmd
+      ->add_option("--segment-growth", mission.semantic.min_growth,
+                   "A column is segmented again once its points grew by this share")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   bool no_semantic = false;
   mission_cmd->add_flag("--no-semantic", no_semantic, "Leave out the semantic map (DGCNN)");
   bool no_navigate = false;
@@ -185,6 +206,9 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--mission-seconds", bench.mission_sim_s, "Simulated seconds of mission")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  bool bench_skip_full = false;
+  bench_cmd->add_flag("--skip-full-mission", bench_skip_full,
+                      "Leave out the full mission (every module on) and its per-module split");
 
   MapBenchOptions map_bench;
   map_bench.arena_path = default_arena;
@@ -307,6 +331,17 @@ int main(int argc, char** argv) {
   CLI::App* check_cmd = app.add_subcommand("check", "Validate an arena file and summarise it");
   check_cmd->add_option("arena", check_path, "Arena file")->required();
 
+  std::vector<std::filesystem::path> scenario_paths;
+  std::filesystem::path scenario_out = "out/scenarios";
+  bool scenario_check_only = false;
+  CLI::App* scenario_cmd = app.add_subcommand(
+      "scenario", "Run scenario files (arena, overrides, expectations) and check the reports");
+  scenario_cmd->add_option("files", scenario_paths, "Scenario files (rescue-scenario/1)")
+      ->required();
+  scenario_cmd->add_option("--out", scenario_out, "Output folder (one sub-folder per scenario)")
+      ->capture_default_str();
+  scenario_cmd->add_flag("--check", scenario_check_only, "Only load and check the files");
+
   TopologyCommandOptions topo_cmd_options;
   std::vector<double> topo_goal;
   CLI::App* topo_cmd = app.add_subcommand(
@@ -344,6 +379,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bench_cmd) {
+      bench.full_mission = !bench_skip_full;
       run_bench(bench);
       return 0;
     }
@@ -431,6 +467,31 @@ int main(int argc, char** argv) {
       if (topo_goal.size() == 2)
         topo_cmd_options.goal_m = Eigen::Vector2d(topo_goal[0], topo_goal[1]);
       return run_topology_command(topo_cmd_options);
+    }
+    if (*scenario_cmd) {
+      // Every file is checked before anything runs: a typo costs no mission.
+      std::vector<Scenario> scenarios;
+      for (const auto& path : scenario_paths) scenarios.push_back(load_scenario(path));
+      if (scenario_check_only) {
+        for (const Scenario& sc : scenarios) {
+          std::cout << sc.file.string() << ": scenario " << sc.name << ", "
+                    << sc.expectations.size() << " expectations: valid\n";
+        }
+        return 0;
+      }
+      int met = 0;
+      bool problem = false;
+      for (const Scenario& sc : scenarios) {
+        const ScenarioResult result = run_scenario(sc, scenario_out);
+        std::cout << mission_summary(result.mission.report) << scenario_summary(sc, result);
+        if (!result.mission.report_path.empty())
+          std::cout << "  report: " << result.mission.report_path.string() << "\n";
+        met += result.all_met() ? 1 : 0;
+        problem = problem || result.any_problem();
+      }
+      std::cout << met << " of " << scenarios.size() << " scenarios met their expectations\n";
+      if (problem) return kExitBadInput;  // an expectation named a field the report lacks
+      return met == int(scenarios.size()) ? 0 : kExitIncomplete;
     }
     if (*check_cmd) {
       const Arena arena = load_arena_file(check_path);

@@ -19,6 +19,7 @@ struct MetricMapOptions {
   double max_height_m = 2.4;  // the grid spans z from the floor to this height
   InsertParams insert;        // max_range_m is taken from the camera
   size_t memory_budget_bytes = size_t(1) << 30;
+  int every_n_frames = 3;  // camera frames between two inserted (10 Hz of the 30 Hz camera)
 };
 
 class MetricMapper {

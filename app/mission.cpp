@@ -8,6 +8,9 @@
 #include <optional>
 #include <sstream>
 
+#include "app/image_files.hpp"
+#include "app/map_pictures.hpp"
+#include "app/progress_line.hpp"
 #include "app/truth_map.hpp"
 #include "engine/atomic_file.hpp"
 #include "perception/instance_boxes.hpp"
@@ -97,11 +100,54 @@ class VictimVisibility {
   std::vector<Seen> seen_;
 };
 
+// The progress line's text: phase, simulated time, real-time factor and what the maps hold.
+std::string progress_text(std::string_view phase, double sim_s, double wall_s,
+                          const MetricMapper* mapper, size_t nodes, const VictimMapper* victims) {
+  char text[200];
+  int n = std::snprintf(text, sizeof text, "%-10s sim %7.1f s  %5.1fx", std::string(phase).c_str(),
+                        sim_s, wall_s > 0 ? sim_s / wall_s : 0.0);
+  if (mapper && n > 0 && size_t(n) < sizeof text) {
+    n += std::snprintf(text + n, sizeof text - size_t(n), "  occupied voxels %zu",
+                       mapper->grid().counts().occupied);
+  }
+  if (n > 0 && size_t(n) < sizeof text) {
+    n += std::snprintf(text + n, sizeof text - size_t(n), "  nodes %zu", nodes);
+  }
+  if (victims && n > 0 && size_t(n) < sizeof text) {
+    std::snprintf(text + n, sizeof text - size_t(n), "  victims %zu", victims->found());
+  }
+  return text;
+}
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
 }  // namespace
 
+nlohmann::json timing_report(const ModuleTiming& timing, double wall_s) {
+  nlohmann::json t = nlohmann::json::object();
+  const double wall_ms = wall_s * 1000.0;
+  const auto entry = [&](std::int64_t calls, double ms) {
+    return nlohmann::json{{"calls", calls},
+                          {"ms_total", ms},
+                          {"ms_per_call", calls > 0 ? ms / double(calls) : 0.0},
+                          {"share_of_wall", wall_ms > 0 ? ms / wall_ms : 0.0}};
+  };
+  for (const ModuleTiming::Entry& e : timing.entries()) {
+    t[e.module] = entry(e.calls, e.ms_total);
+    t[e.module]["thread"] = e.background ? "second" : "main";
+  }
+  // What no module accounts for: the loop itself, the progress line, allocation.
+  t["other"] = entry(1, std::max(0.0, wall_ms - timing.ms_total()));
+  t["other"]["thread"] = "main";
+  return t;
+}
+
 MissionResult run_mission(const MissionOptions& options) {
-  const Arena arena = load_arena_file(options.arena_path);
-  RobotParams robot = load_robot_params(options.robot_path);
+  const Arena arena = options.arena ? *options.arena : load_arena_file(options.arena_path);
+  RobotParams robot = options.robot ? *options.robot : load_robot_params(options.robot_path);
   if (!options.depth_noise) robot.camera.noise.enabled = false;
   SimulationOptions sim_options;
   sim_options.seed = options.seed;
@@ -109,7 +155,12 @@ MissionResult run_mission(const MissionOptions& options) {
 
   const auto wall_start = std::chrono::steady_clock::now();
   Simulation sim(arena, robot, sim_options);
-  VictimVisibility visibility(sim.model(), 3, 200);
+  ModuleTiming& timing = sim.timing();
+  ProgressLine progress;
+  // The truth's view of the victims, on the frames the detector sees (the yardstick it is
+  // scored by).
+  const int visibility_every = std::max(1, options.victims.every_n_frames);
+  VictimVisibility visibility(sim.model(), visibility_every, 200);
   std::unique_ptr<MetricMapper> mapper;
   std::unique_ptr<SemanticMapper> semantic;
   if (options.metric_map) {
@@ -129,9 +180,12 @@ MissionResult run_mission(const MissionOptions& options) {
       victim_options.model = assets_dir() / "models" / "victim_detector.pt";
     victims = std::make_unique<VictimMapper>(victim_options);
   }
+  // Loading the arena into physics and the renderer, voxelising the truth, loading networks.
+  timing.add("setup", ms_since(wall_start));
   // The topological map as it grows during the mapping drive (the study's figure 18).
   nlohmann::json topology_history = nlohmann::json::array();
   double next_history_s = options.topology.history_every_s;
+  size_t nodes_so_far = 0;
   const bool navigate = options.navigate && semantic;
   // Where the robot believes it has driven (x, y and the ground's z), at the camera's rate.
   std::vector<Eigen::Vector3d> track;
@@ -143,16 +197,41 @@ MissionResult run_mission(const MissionOptions& options) {
     return Eigen::Vector3d(T.translation().x(), T.translation().y(),
                            T.translation().z() - chassis_z);
   };
+  // The metric map in 3D at a quarter, half and three quarters of the route (and at its end).
+  const bool pictures = options.pictures && options.write_files && mapper;
+  std::vector<std::pair<int, ColorImage>> map_steps;  // per cent of the route, picture
+  size_t next_step = 1;
+  const size_t waypoint_count = sim.follower().waypoint_count();
+  const auto every = [](std::int64_t index, int n) { return index % std::max(1, n) == 0; };
+  const auto map_due = [&](std::int64_t index) {
+    return mapper && every(index, options.map.every_n_frames);
+  };
+  // Each frame is rendered only as far as its readers need: labels for the truth's view of
+  // the victims and the semantic points' scoring, colour for the detector, depth for the map.
+  // The navigation phase reads no frames (the maps are the mapping drive's).
+  sim.set_frame_need([&](std::int64_t index) {
+    if (!mapping_phase) return FrameNeed::none;
+    if (every(index, visibility_every) ||
+        (semantic && every(index, options.semantic.every_n_frames)) ||
+        (victims && every(index, options.victims.every_n_frames))) {
+      return FrameNeed::full;
+    }
+    return map_due(index) ? FrameNeed::depth : FrameNeed::none;
+  });
   sim.set_frame_callback([&](const CameraFrame& frame) {
-    visibility.observe(frame);
-    // The maps are the mapping drive's: the navigation phase restarts the odometry at the start
-    // (the route's drift stays in the map), so its frames would add a second, offset copy.
     if (!mapping_phase) return;
+    if (!frame.labels.empty()) {
+      const ModuleTiming::Scope timed(timing, "victims_in_view");
+      visibility.observe(frame);
+    }
     track.push_back(ground_point());
     if (navigate && options.topology.history_every_s > 0 && frame.time_s >= next_history_s) {
+      const ModuleTiming::Scope timed(timing, "topology");
       next_history_s += options.topology.history_every_s;
+      semantic->wait();
       const TopologyBuild b = build_mission_topology(
           mapper->grid(), semantic->voxel_classes(mapper->grid()), track, options.topology);
+      nodes_so_far = b.topology.nodes.size();
       topology_history.push_back({{"time_s", frame.time_s},
                                   {"nodes", b.topology.nodes.size()},
                                   {"edges", b.topology.edges.size()},
@@ -162,11 +241,38 @@ MissionResult run_mission(const MissionOptions& options) {
     const Transform T_world_camera =
         options.map_by_ground_truth ? frame.T_world_camera
                                     : sim.odometry().T_world_body() * sim.camera().T_body_camera();
-    if (mapper) {
-      mapper->insert(frame, sim.camera().intrinsics(), T_world_camera);
-      if (semantic) semantic->observe(frame, sim.camera().intrinsics(), T_world_camera);
+    const CameraIntrinsics& k = sim.camera().intrinsics();
+    if (map_due(frame.index)) {
+      const ModuleTiming::Scope timed(timing, "metric_map");
+      mapper->insert(frame, k, T_world_camera);
     }
-    if (victims) victims->observe(frame, sim.camera().intrinsics(), T_world_camera);
+    if (semantic && semantic->points_due(frame)) {
+      const ModuleTiming::Scope timed(timing, "semantic_points");
+      semantic->add_points(frame, k, T_world_camera);
+    }
+    if (semantic && semantic->segmentation_due(frame.time_s)) {
+      // Cutting the blocks and waiting for the previous pass here; the network runs on the
+      // second thread (segmentation_network). One call per block.
+      const auto t0 = std::chrono::steady_clock::now();
+      const int blocks = semantic->segment_grown(frame.time_s);
+      timing.add("segmentation", ms_since(t0), blocks);
+    }
+    if (victims && victims->due(frame)) {
+      const ModuleTiming::Scope timed(timing, "victim_detector");
+      victims->observe(frame, k, T_world_camera);
+    }
+    if (pictures && next_step < 4 &&
+        sim.follower().waypoints_reached() * 4 >= next_step * waypoint_count) {
+      const ModuleTiming::Scope timed(timing, "pictures");
+      map_steps.emplace_back(int(25 * next_step),
+                             render_picture(voxel_map_mesh(mapper->grid(), nullptr), arena.size_m,
+                                            PictureView::oblique));
+      ++next_step;
+    }
+    if (progress.due()) {
+      progress.show(progress_text("mapping", frame.time_s, ms_since(wall_start) / 1000.0,
+                                  mapper.get(), nodes_so_far, victims.get()));
+    }
   });
   const double budget_s =
       options.max_sim_time_s > 0 ? options.max_sim_time_s : sim.route_time_budget_s();
@@ -179,25 +285,52 @@ MissionResult run_mission(const MissionOptions& options) {
   std::optional<TraversabilityMap> truth_map;
   nlohmann::json navigation;
   if (navigate && result.stop_reason == StopReason::route_completed) {
-    semantic->finish();
-    const std::vector<std::uint8_t> classes = semantic->voxel_classes(mapper->grid());
+    {
+      const auto t0 = std::chrono::steady_clock::now();
+      const int blocks = semantic->finish();
+      timing.add("segmentation", ms_since(t0), blocks);
+    }
+    std::vector<std::uint8_t> classes;
+    {
+      const ModuleTiming::Scope timed(timing, "topology");
+      classes = semantic->voxel_classes(mapper->grid());
+    }
     mapping_phase = false;
     if (options.navigate_from_start) sim.return_to_start();
     const Pose2 start = sim.steering_pose();
     track.push_back(ground_point());
-    topology = build_mission_topology(mapper->grid(), classes, track, options.topology);
+    {
+      const ModuleTiming::Scope timed(timing, "topology");
+      topology = build_mission_topology(mapper->grid(), classes, track, options.topology);
+    }
+    nodes_so_far = topology->topology.nodes.size();
     // The yardstick: the shortest path the true arena allows the robot's body (no margin),
     // from the true start.
-    TraversabilityParams body = options.topology.traversability;
-    body.robot_radius_m = body.body_radius_m;
-    truth_map.emplace(true_traversability(sim.model(), topology->map.spec(), body));
-    const TraversabilityMap& truth = *truth_map;
-    const Pose2 true_start = sim.robot().pose2();
-    const double shortest_m = truth.shortest_path_m({true_start.x_m, true_start.y_m}, arena.goal_m);
-    Navigator navigator(robot.controller, options.navigation, topology->topology, topology->map,
-                        arena.goal_m);
-    sim.set_driver([&](const Pose2& pose, double t_s) { return navigator.update(pose, t_s); },
-                   [&] { return navigator.done(); });
+    double shortest_m = 0.0;
+    {
+      const ModuleTiming::Scope timed(timing, "truth_scoring");
+      TraversabilityParams body = options.topology.traversability;
+      body.robot_radius_m = body.body_radius_m;
+      truth_map.emplace(true_traversability(sim.model(), topology->map.spec(), body));
+      const Pose2 true_start = sim.robot().pose2();
+      shortest_m = truth_map->shortest_path_m({true_start.x_m, true_start.y_m}, arena.goal_m);
+    }
+    std::optional<Navigator> navigator_storage;
+    {
+      const ModuleTiming::Scope timed(timing, "planning");
+      navigator_storage.emplace(robot.controller, options.navigation, topology->topology,
+                                topology->map, arena.goal_m);
+    }
+    Navigator& navigator = *navigator_storage;
+    sim.set_driver(
+        [&](const Pose2& pose, double t_s) {
+          if (progress.due()) {
+            progress.show(progress_text("navigation", t_s, ms_since(wall_start) / 1000.0,
+                                        mapper.get(), nodes_so_far, victims.get()));
+          }
+          return navigator.update(pose, t_s);
+        },
+        [&] { return navigator.done(); });
     const double distance_before = sim.distance_m();
     const double nav_budget_s =
         options.navigation.slack_s * 4 +
@@ -221,8 +354,7 @@ MissionResult run_mission(const MissionOptions& options) {
     result.goal_reached = navigator.goal_reached();
     navigation["goal_reached"] = result.goal_reached;
   }
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  progress.clear();
 
   const double sim_s = sim.loop().sim_time_s();
   const Transform T_true = sim.robot().T_world_body();
@@ -234,9 +366,11 @@ MissionResult run_mission(const MissionOptions& options) {
   r["robot_file"] = options.robot_path.string();
   r["seed"] = options.seed;
   r["sim_time_s"] = sim_s;
-  r["wall_time_s"] = wall_s;
-  r["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
   r["frames"] = sim.frames();
+  r["frames_rendered"] = {
+      {"full", sim.frames_rendered_full()},
+      {"depth_only", sim.frames_rendered_depth()},
+      {"skipped", sim.frames() - sim.frames_rendered_full() - sim.frames_rendered_depth()}};
   r["distance_m"] = sim.distance_m();
   r["route_completed"] = result.stop_reason == StopReason::route_completed;
   r["stop_reason"] = std::string(stop_reason_name(result.stop_reason));
@@ -251,37 +385,111 @@ MissionResult run_mission(const MissionOptions& options) {
       {"position_error_m", std::hypot(odom.x_m - truth.x_m, odom.y_m - truth.y_m)},
       {"yaw_error_deg", rad_to_deg(std::abs(wrap_angle_rad(odom.yaw_rad - truth.yaw_rad)))},
       {"distance_m", sim.odometry().distance_m()}};
+  // Each module's rate during the mapping drive (the camera's rate over its frame stride).
+  const double camera_hz = robot.camera.rate_hz;
+  const auto module_hz = [&](int every_n_frames) {
+    return camera_hz / std::max(1, every_n_frames);
+  };
   r["rates_hz"] = {{"physics", robot.tick_hz},
                    {"controller", robot.controller.rate_hz},
-                   {"camera", robot.camera.rate_hz}};
-  r["victims_in_view"] = visibility.report();
-  if (mapper) r["metric_map"] = mapper->report();
+                   {"camera", robot.camera.rate_hz},
+                   {"victims_in_view", module_hz(visibility_every)}};
+  if (mapper) r["rates_hz"]["metric_map"] = module_hz(options.map.every_n_frames);
   if (semantic) {
-    semantic->finish();
-    r["semantic"] = semantic->report(mapper->grid());
+    r["rates_hz"]["semantic_points"] = module_hz(options.semantic.every_n_frames);
+    r["rates_hz"]["segmentation_passes"] = 1.0 / options.semantic.segment_every_s;
   }
-  if (victims) r["victims"] = victims->report(sim.model());
-  if (topology) {
-    r["topology"] = topology_report(*topology, sim.model(), *truth_map);
-    r["topology"]["history"] = topology_history;
-    r["navigation"] = navigation;
+  if (victims) r["rates_hz"]["victim_detector"] = module_hz(options.victims.every_n_frames);
+  r["victims_in_view"] = visibility.report();
+  if (semantic) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int blocks = semantic->finish();
+    timing.add("segmentation", ms_since(t0), blocks);
+    // With the network on the second thread, its own time (it overlaps the main thread's).
+    if (options.semantic.background) {
+      timing.set_background("segmentation_network", semantic->network_ms(),
+                            std::int64_t(semantic->segmentations()));
+    }
+  }
+  {
+    const ModuleTiming::Scope timed(timing, "truth_scoring");
+    if (mapper) r["metric_map"] = mapper->report();
+    if (semantic) r["semantic"] = semantic->report(mapper->grid());
+    if (victims) r["victims"] = victims->report(sim.model());
+    if (topology) {
+      r["topology"] = topology_report(*topology, sim.model(), *truth_map);
+      r["topology"]["history"] = topology_history;
+      r["navigation"] = navigation;
+    }
   }
   r["pose_hash"] = hex(sim.pose_hash());
   if (sim.renderer()) r["renderer"] = sim.renderer()->gl_description();
 
+  std::vector<int> path;
   if (options.write_files) {
+    const ModuleTiming::Scope timed(timing, "exports");
     result.report_path = options.out_dir / arena.name / "report.json";
     if (mapper) mapper->write_exports(result.report_path.parent_path());
     if (semantic) semantic->write_exports(mapper->grid(), result.report_path.parent_path());
     if (victims) victims->write_images(result.report_path.parent_path());
     if (topology && !topology->topology.nodes.empty()) {
-      std::vector<int> path;
       for (const auto& n : navigation["planned_path"]) path.push_back(n.get<int>());
       write_topology_exports(result.report_path.parent_path(), *topology, mapper->grid(), path);
     }
-    write_file_atomic(result.report_path, r.dump(2) + "\n");
   }
+  {
+    if (pictures) {
+      const ModuleTiming::Scope timed_pictures(timing, "pictures");
+      const std::filesystem::path dir = result.report_path.parent_path() / "pictures";
+      std::filesystem::create_directories(dir);
+      map_steps.emplace_back(100, render_picture(voxel_map_mesh(mapper->grid(), nullptr),
+                                                 arena.size_m, PictureView::oblique));
+      for (const auto& [percent, image] : map_steps) {
+        write_color_png(dir / ("metric_map_3d_" + std::to_string(percent) + ".png"), image);
+      }
+      if (semantic) {
+        const std::vector<std::uint8_t> classes = semantic->voxel_classes(mapper->grid());
+        Mesh scene = voxel_map_mesh(mapper->grid(), &classes);
+        write_color_png(dir / "semantic_map_3d.png",
+                        render_picture(scene, arena.size_m, PictureView::oblique));
+        if (topology) add_topology_mesh(scene, topology->topology, path);
+        std::vector<Eigen::Vector3d> found, true_victims;
+        if (victims) {
+          for (const auto& v : r["victims"]["list"]) {
+            const auto& p = v["position_m"];
+            found.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+          }
+        }
+        for (const VictimTruth& v : sim.model().victims) true_victims.push_back(victim_centre(v));
+        add_victim_markers(scene, found, true_victims);
+        write_color_png(dir / "topology_3d.png",
+                        render_picture(scene, arena.size_m, PictureView::oblique));
+        write_color_png(dir / "overview_top.png",
+                        render_picture(scene, arena.size_m, PictureView::top_down, 1600));
+      }
+    }
+  }
+  // The whole run's wall time: set-up, the drive, planning, navigation, scoring and the exports
+  // (all but writing report.json itself).
+  const double wall_s = ms_since(wall_start) / 1000.0;
+  r["wall_time_s"] = wall_s;
+  r["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
+  r["timing"] = timing_report(timing, wall_s);
+  if (options.write_files) write_file_atomic(result.report_path, r.dump(2) + "\n");
   return result;
+}
+
+const std::vector<std::string>& report_fields() {
+  static const std::vector<std::string> fields = {
+      "arena",           "arena_file",  "robot_file",        "seed",
+      "sim_time_s",      "frames",      "frames_rendered",   "distance_m",
+      "route_completed", "stop_reason", "waypoints_reached", "waypoints",
+      "final_pose",      "steered_by",  "depth_noise",       "mapped_by",
+      "odometry",        "rates_hz",    "victims_in_view",   "metric_map",
+      "semantic",        "victims",     "topology",          "navigation",
+      "pose_hash",       "renderer",    "wall_time_s",       "real_time_factor",
+      "timing",          "scenario"};
+  return fields;
 }
 
 std::string mission_summary(const nlohmann::json& r) {
@@ -345,6 +553,28 @@ std::string mission_summary(const nlohmann::json& r) {
   }
   s << "  victims in view of the camera (ground truth): " << r["victims_in_view"]["seen"].get<int>()
     << " of " << r["victims_in_view"]["total"].get<size_t>() << "\n";
+  if (r.contains("timing")) {
+    // The main thread's modules by time; those under 1 % of the wall time together.
+    std::vector<std::pair<double, std::string>> modules;
+    double rest_s = 0.0;
+    for (const auto& [name, t] : r["timing"].items()) {
+      if (t["thread"] != "main") continue;
+      const double seconds = t["ms_total"].get<double>() / 1000.0;
+      if (t["share_of_wall"].get<double>() >= 0.01) {
+        modules.emplace_back(seconds, name);
+      } else {
+        rest_s += seconds;
+      }
+    }
+    std::sort(modules.rbegin(), modules.rend());
+    s << "  wall time by module:";
+    s.precision(1);
+    for (size_t i = 0; i < modules.size(); ++i) {
+      s << (i ? ", " : " ") << modules[i].second << " " << modules[i].first << " s";
+    }
+    s << ", the rest " << rest_s << " s\n";
+    s.precision(2);
+  }
   s << "  " << r["frames"].get<std::int64_t>() << " camera frames, "
     << r["sim_time_s"].get<double>() << " s simulated in " << r["wall_time_s"].get<double>()
     << " s: " << r["real_time_factor"].get<double>() << "x real time\n";

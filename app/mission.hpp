@@ -3,7 +3,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +21,9 @@ namespace rescue {
 struct MissionOptions {
   std::filesystem::path arena_path;
   std::filesystem::path robot_path;
+  // Set (by a scenario): used instead of loading the files; the paths are still reported.
+  std::optional<Arena> arena;
+  std::optional<RobotParams> robot;
   std::filesystem::path out_dir = "out";  // the report goes to out_dir/<arena name>/
   std::uint64_t seed = 1;
   double max_sim_time_s = 0.0;  // 0: the route's own time budget
@@ -40,6 +45,8 @@ struct MissionOptions {
   TopologyOptions topology;
   NavigationOptions navigation;
   // The victim search during the mapping drive: detector, localisation, merge, score.
+  // Off-screen pictures of the maps in out_dir/<arena>/pictures/ (README "Pictures").
+  bool pictures = true;
   bool victim_search = true;
   VictimMapOptions victims;  // victims.model empty: the shipped assets/models/victim_detector.pt
 };
@@ -56,8 +63,16 @@ struct MissionResult {
 // mission and writes report.json atomically.
 MissionResult run_mission(const MissionOptions& options);
 
+// The report's `timing` section: per module {calls, ms_total, ms_per_call, share_of_wall},
+// and `other` for the wall time no module accounts for.
+nlohmann::json timing_report(const ModuleTiming& timing, double wall_s);
+
 // A short human-readable summary of a mission report.
 std::string mission_summary(const nlohmann::json& report);
+
+// The top-level fields a mission's report may hold (README, "report.json"); scenario
+// expectations must name one of them.
+const std::vector<std::string>& report_fields();
 
 // The shipped assets folder: $RESCUE_ASSETS if set, else the source tree's assets/.
 std::filesystem::path assets_dir();

@@ -54,7 +54,13 @@ void Navigator::plan(const Pose2& pose, double t_s) {
     finish("goal_unreachable_on_graph", false);
     return;
   }
-  const int start = nearest_node(p, false);
+  // From the node just reached, else (the first plan, after backing off) the nearest one a
+  // straight drive reaches. Not the nearest after a node is reached: with two nodes closer
+  // than twice the tolerance, the robot at the second is still nearest the first, the plan
+  // from the first leads to the second, already reached, and so on for ever (the large
+  // arena's maps once: 808 nodes "reached" between nodes 9 and 10 until the time ran out).
+  const int start = at_node_ >= 0 ? at_node_ : nearest_node(p, false);
+  at_node_ = -1;
   if (start < 0) {
     finish("no_start_node", false);
     return;
@@ -80,6 +86,7 @@ void Navigator::plan(const Pose2& pose, double t_s) {
   }
   to_goal_ = plan_.empty();
   target_m_ = to_goal_ ? goal_m_ : topo_.nodes[size_t(plan_.front())].position_m.head<2>();
+  if (legs_.size() < kMaxLegs) legs_.push_back({t_s, start, to_goal_ ? -1 : plan_.front()});
   leg_start_s_ = t_s;
   leg_budget_s_ = options_.slack_s + 2.0 * (target_m_ - p).norm() / controller_.speed_mps;
   state_ = State::drive;
@@ -112,7 +119,7 @@ Twist Navigator::update(const Pose2& pose, double t_s) {
       return Twist{};
     }
     ++nodes_reached_;
-    from_node_ = plan_.front();
+    from_node_ = at_node_ = plan_.front();
     plan_.erase(plan_.begin());
     if (plan_.empty()) {
       // At the goal's node: on to the goal itself.
@@ -155,7 +162,10 @@ Twist Navigator::update(const Pose2& pose, double t_s) {
 nlohmann::json Navigator::report() const {
   nlohmann::json plan = nlohmann::json::array();
   for (const int i : first_plan_) plan.push_back(i);
-  return {{"goal_reached", goal_reached_},
+  nlohmann::json legs = nlohmann::json::array();
+  for (const Leg& leg : legs_) legs.push_back({leg.t_s, leg.start, leg.next});
+  return {{"legs", legs},
+          {"goal_reached", goal_reached_},
           {"end_reason", end_reason_},
           {"goal_m", {goal_m_.x(), goal_m_.y()}},
           {"goal_node", goal_node_},

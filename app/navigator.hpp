@@ -66,6 +66,7 @@ class Navigator {
   std::vector<int> plan_, first_plan_;     // node indices still to visit
   std::set<std::pair<int, int>> blocked_;  // edges given up on
   int from_node_ = -1;                     // the node the current leg starts from (-1: none)
+  int at_node_ = -1;  // the node just reached, where the next plan starts (-1: the nearest)
   bool to_goal_ = false;                   // the current leg ends at the goal itself
   Eigen::Vector2d target_m_ = Eigen::Vector2d::Zero();
   double leg_start_s_ = 0.0, leg_budget_s_ = 0.0, until_s_ = 0.0;
@@ -74,6 +75,14 @@ class Navigator {
   bool goal_reached_ = false;
   std::string end_reason_;
   double planned_length_m_ = 0.0;
+  // Each plan: when, the node it started from and the node (or -1: the goal) it drove to
+  // next; the first kMaxLegs are kept for the report.
+  struct Leg {
+    double t_s;
+    int start, next;
+  };
+  static constexpr size_t kMaxLegs = 300;
+  std::vector<Leg> legs_;
 };
 
 }  // namespace rescue

@@ -31,65 +31,130 @@ SemanticMapper::SemanticMapper(const SemanticMapOptions& options, const GridSpec
       net_(Segmenter::load(options.model)),
       cloud_(options.spacing_m) {
   set_torch_threads(options.threads);
+  // The thread count is per thread for libtorch's OpenMP pool: set it on the worker too.
+  if (options.background) {
+    worker_ =
+        std::make_unique<WorkerThread>([threads = options.threads] { set_torch_threads(threads); });
+  }
 }
 
 void SemanticMapper::observe(const CameraFrame& frame, const CameraIntrinsics& k,
                              const Transform& T_world_camera) {
-  ++frames_;
-  if (frame.index % std::max(1, options_.every_n_frames) == 0) {
-    const size_t before = cloud_.points().size();
-    add_frame_points(frame, k, T_world_camera, options_.pixel_stride, cloud_);
-    for (size_t i = before; i < cloud_.points().size(); ++i) {
-      const Eigen::Vector3f& p = cloud_.points()[i].xyz;
-      columns_[{int(std::floor(p.x())), int(std::floor(p.y()))}].points.push_back(std::uint32_t(i));
-      lo_ = lo_.cwiseMin(p);
-      hi_ = hi_.cwiseMax(p);
-    }
-    predicted_.resize(cloud_.points().size(), kSegIgnore);
+  if (points_due(frame)) add_points(frame, k, T_world_camera);
+  if (segmentation_due(frame.time_s)) segment_grown(frame.time_s);
+}
+
+bool SemanticMapper::points_due(const CameraFrame& frame) const {
+  return frame.index % std::max(1, options_.every_n_frames) == 0;
+}
+
+void SemanticMapper::add_points(const CameraFrame& frame, const CameraIntrinsics& k,
+                                const Transform& T_world_camera) {
+  const size_t before = cloud_.points().size();
+  add_frame_points(frame, k, T_world_camera, options_.pixel_stride, cloud_);
+  for (size_t i = before; i < cloud_.points().size(); ++i) {
+    const Eigen::Vector3f& p = cloud_.points()[i].xyz;
+    columns_[{int(std::floor(p.x())), int(std::floor(p.y()))}].points.push_back(std::uint32_t(i));
+    lo_ = lo_.cwiseMin(p);
+    hi_ = hi_.cwiseMax(p);
   }
-  if (frames_ % std::max(1, options_.keyframe_every) != 0) return;
+  predicted_.resize(cloud_.points().size(), kSegIgnore);
+}
+
+int SemanticMapper::segment_grown(double time_s) {
+  wait();
+  next_segment_s_ = time_s + options_.segment_every_s;
+  std::vector<Block> blocks;
   for (auto& [key, column] : columns_) {
     const size_t n = column.points.size(), added = n - column.segmented_at;
     if (int(added) >= options_.min_new_points &&
         double(added) >= options_.min_growth * double(column.segmented_at)) {
-      segment(column, key);
+      blocks.push_back(cut_block(column, key));
     }
   }
+  const int cut = int(blocks.size());
+  if (!blocks.empty()) segment(std::move(blocks), options_.background);
+  return cut;
 }
 
-void SemanticMapper::finish() {
+int SemanticMapper::finish() {
+  wait();
+  std::vector<Block> blocks;
   for (auto& [key, column] : columns_) {
-    if (column.points.size() > column.segmented_at) segment(column, key);
+    if (column.points.size() > column.segmented_at) blocks.push_back(cut_block(column, key));
   }
+  const int cut = int(blocks.size());
+  if (!blocks.empty()) segment(std::move(blocks), false);  // lands before finish() returns
+  return cut;
 }
 
-void SemanticMapper::segment(Column& column, const std::pair<int, int>& key) {
-  const auto t0 = std::chrono::steady_clock::now();
+void SemanticMapper::wait() {
+  if (!in_flight_done_.valid()) return;
+  in_flight_done_.get();  // rethrows what the network threw
+  for (size_t i = 0; i < in_flight_.blocks.size(); ++i) {
+    apply(in_flight_.blocks[i], in_flight_.labels[i]);
+  }
+  segment_ms_ += in_flight_.ms;
+  segmentations_ += in_flight_.blocks.size();
+  in_flight_ = {};
+}
+
+SemanticMapper::Block SemanticMapper::cut_block(Column& column, const std::pair<int, int>& key) {
   const int n = net_.config().points;
   // One block of the network's size: a random sample of the column's points (the density
   // the network was trained on); the sampled points take the predicted classes.
   Rng rng(derive_seed(std::uint64_t(key.first * 100003 + key.second), "semantic-block") +
           column.points.size());
-  std::vector<std::uint32_t> sample = column.points;
+  Block block;
+  block.points = column.points;
+  std::vector<std::uint32_t>& sample = block.points;
   for (size_t i = sample.size(); i > 1; --i) {
     std::swap(sample[i - 1], sample[size_t(rng.uniform() * double(i))]);
   }
-  const size_t real = std::min(sample.size(), size_t(n));
+  block.real = std::min(sample.size(), size_t(n));
   const float cx = float(key.first) + 0.5f, cy = float(key.second) + 0.5f;
   const Eigen::Vector3f extent = (hi_ - lo_).cwiseMax(Eigen::Vector3f::Constant(1e-3f));
-  std::vector<float> features(size_t(n) * kSegFeatures);
+  block.features.resize(size_t(n) * kSegFeatures);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3f& p = cloud_.points()[sample[size_t(i) % real]].xyz;
+    const Eigen::Vector3f& p = cloud_.points()[sample[size_t(i) % block.real]].xyz;
     const Eigen::Vector3f q = (p - lo_).cwiseQuotient(extent);
     const float f[kSegFeatures] = {p.x() - cx, p.y() - cy, p.z(), q.x(), q.y(), q.z()};
-    std::copy_n(f, kSegFeatures, &features[size_t(i) * kSegFeatures]);
+    std::copy_n(f, kSegFeatures, &block.features[size_t(i) * kSegFeatures]);
   }
-  const std::vector<std::uint8_t> labels = net_.predict(features);
-  for (size_t i = 0; i < real; ++i) predicted_[sample[i]] = labels[i];
+  sample.resize(block.real);
   column.segmented_at = column.points.size();
-  ++segmentations_;
-  segment_ms_ +=
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return block;
+}
+
+void SemanticMapper::apply(const Block& block, const std::vector<std::uint8_t>& labels) {
+  for (size_t i = 0; i < block.real; ++i) predicted_[block.points[i]] = labels[i];
+}
+
+void SemanticMapper::segment(std::vector<Block> blocks, bool background) {
+  in_flight_.blocks = std::move(blocks);
+  // The network reads only the pass's blocks and its own weights, and writes only the pass's
+  // labels: safe beside the main thread, which touches neither until wait().
+  auto run = [this] {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const Block& block : in_flight_.blocks) {
+      in_flight_.labels.push_back(net_.predict(block.features));
+    }
+    in_flight_.ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
+  if (background && worker_) {
+    in_flight_done_ = worker_->submit(run);
+    return;
+  }
+  std::promise<void> done;
+  try {
+    run();
+    done.set_value();
+  } catch (...) {
+    done.set_exception(std::current_exception());
+  }
+  in_flight_done_ = done.get_future();
+  wait();
 }
 
 void SemanticMapper::voxel_labels(const OccupancyGrid& grid, std::vector<std::uint8_t>& predicted,

@@ -68,7 +68,12 @@ void Simulation::set_frame_callback(std::function<void(const CameraFrame&)> call
   on_frame_ = std::move(callback);
 }
 
+void Simulation::set_frame_need(std::function<FrameNeed(std::int64_t)> need) {
+  frame_need_ = std::move(need);
+}
+
 void Simulation::control(std::int64_t) {
+  const ModuleTiming::Scope timed(timing_, "controller");
   const Transform T = robot_->T_world_body();
   const Eigen::Quaterniond q(T.linear());
   const double pose_values[7] = {
@@ -104,12 +109,23 @@ void Simulation::set_driver(std::function<Twist(const Pose2&, double)> drive,
 }
 
 void Simulation::capture(std::int64_t) {
-  camera_->capture(*renderer_, robot_->T_world_body(), loop_.sim_time_s(), options_.camera_mode,
-                   frame_);
+  const FrameNeed need = frame_need_ ? frame_need_(camera_->frames_captured()) : FrameNeed::full;
+  if (need == FrameNeed::none) {
+    camera_->skip();
+    return;
+  }
+  const RenderMode mode = need == FrameNeed::depth ? RenderMode::depth_only : options_.camera_mode;
+  {
+    const ModuleTiming::Scope timed(
+        timing_, mode == RenderMode::depth_only ? "render_depth" : "render_full");
+    camera_->capture(*renderer_, robot_->T_world_body(), loop_.sim_time_s(), mode, frame_);
+  }
+  ++(mode == RenderMode::depth_only ? frames_depth_ : frames_full_);
   if (on_frame_) on_frame_(frame_);
 }
 
 void Simulation::physics_tick(std::int64_t) {
+  const ModuleTiming::Scope timed(timing_, "physics");
   robot_->step_motors(physics_->dt_s());
   physics_->step();
   odometry_->update(robot_->wheel_rates(), robot_->yaw_rate_radps(), robot_->pitch_rad(),

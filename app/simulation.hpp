@@ -10,6 +10,7 @@
 #include <string>
 
 #include "engine/fixed_rate_loop.hpp"
+#include "engine/module_timing.hpp"
 #include "engine/offscreen_renderer.hpp"
 #include "engine/physics_world.hpp"
 #include "robot/p3at.hpp"
@@ -28,6 +29,10 @@ struct SimulationOptions {
   // Which pose the route follower steers by: wheel odometry (as the real robot) or the truth.
   bool steer_by_ground_truth = false;
 };
+
+// What the readers of a camera frame need from it: nothing (the frame is counted, not
+// rendered), depth only, or colour, depth and labels.
+enum class FrameNeed { none, depth, full };
 
 enum class StopReason {
   running,
@@ -48,6 +53,10 @@ class Simulation {
 
   // Called with every camera frame, right after it is captured.
   void set_frame_callback(std::function<void(const CameraFrame&)> callback);
+  // Asked before each camera frame (with the index it will get) what it must hold; without
+  // it every frame is rendered in SimulationOptions::camera_mode. Skipped frames reach no
+  // callback.
+  void set_frame_need(std::function<FrameNeed(std::int64_t frame_index)> need);
 
   // Runs until the route is completed, the robot tips over or leaves the arena, or
   // max_sim_time_s have passed. Returns why it stopped.
@@ -71,6 +80,13 @@ class Simulation {
   const RgbdCamera& camera() const { return *camera_; }
   OffscreenRenderer* renderer() { return renderer_.get(); }
   std::int64_t frames() const { return camera_->frames_captured(); }
+  // Frames rendered in full (colour, depth, labels) and depth only; the rest were skipped.
+  std::int64_t frames_rendered_full() const { return frames_full_; }
+  std::int64_t frames_rendered_depth() const { return frames_depth_; }
+  // Wall time of the physics step (with odometry), the controller and the render (with the
+  // sensor model) so far; the mission adds its modules to it.
+  ModuleTiming& timing() { return timing_; }
+  const ModuleTiming& timing() const { return timing_; }
   double distance_m() const { return distance_m_; }
   // FNV-1a hash of the true chassis pose at every controller tick so far.
   std::uint64_t pose_hash() const { return pose_hash_; }
@@ -104,6 +120,9 @@ class Simulation {
   std::unique_ptr<RgbdCamera> camera_;
   std::unique_ptr<RouteFollower> follower_;
   std::function<void(const CameraFrame&)> on_frame_;
+  std::function<FrameNeed(std::int64_t)> frame_need_;
+  std::int64_t frames_full_ = 0, frames_depth_ = 0;
+  ModuleTiming timing_;
   std::optional<Twist> override_;
   std::function<Twist(const Pose2&, double)> drive_;
   std::function<bool()> drive_done_;

@@ -20,9 +20,13 @@ VictimMapper::VictimMapper(const VictimMapOptions& options)
   set_torch_threads(options.threads);
 }
 
+bool VictimMapper::due(const CameraFrame& frame) const {
+  return frame.index % std::max(1, options_.every_n_frames) == 0;
+}
+
 void VictimMapper::observe(const CameraFrame& frame, const CameraIntrinsics& intrinsics,
                            const Transform& T_world_camera) {
-  if (frame.color.empty() || frame.index % std::max(1, options_.every_n_frames) != 0) return;
+  if (frame.color.empty() || !due(frame)) return;
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Detection> found = detector_.detect(frame.color, options_.min_score);
   detect_ms_ +=

@@ -18,7 +18,7 @@ namespace rescue {
 
 struct VictimMapOptions {
   std::filesystem::path model;  // detector weights (the manifest beside them)
-  int every_n_frames = 5;       // camera frames between two the detector runs on
+  int every_n_frames = 6;       // camera frames between two the detector runs on (5 Hz)
   float min_score = -1;         // detections kept; below 0: the weights' operating threshold
   LocateOptions locate;
   TrackerOptions tracker;
@@ -38,6 +38,10 @@ class VictimMapper {
   // T_world_camera (the estimated pose).
   void observe(const CameraFrame& frame, const CameraIntrinsics& intrinsics,
                const Transform& T_world_camera);
+  // Whether the detector runs on this frame (frame.index a multiple of every_n_frames).
+  bool due(const CameraFrame& frame) const;
+  // Victims found so far (tracks confirmed by enough detections).
+  size_t found() const { return tracker_.victims().size(); }
 
   // The report section `victims`: true_count, found, false_victims, mean and max error, and
   // the list of found victims (position, frames, confidence, the true victim matched).

@@ -6,15 +6,17 @@ add_library(rescue_engine
   labels.cpp
   log.cpp
   mesh.cpp
+  module_timing.cpp
   offscreen_renderer.cpp
   physics_world.cpp
   pose.cpp
   random.cpp
+  worker_thread.cpp
   yaml_fields.cpp
 )
 target_include_directories(rescue_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(rescue_engine PUBLIC cxx_std_20)
 # Eigen types (poses) and yaml-cpp nodes (the shared field readers) are in public headers.
 target_link_libraries(rescue_engine
-  PUBLIC Eigen3::Eigen PkgConfig::YAMLCPP
+  PUBLIC Eigen3::Eigen PkgConfig::YAMLCPP Threads::Threads
   PRIVATE rescue_warnings PkgConfig::BULLET PkgConfig::OSMESA)

@@ -18,13 +18,75 @@ namespace {
 
 namespace nn = torch::nn;
 
-// Indices of each point's k nearest neighbours in feature space. x: B x C x N -> B x N x k.
-// The full N x N distance matrix, as published (quadratic in N).
+// The k smallest of each of `rows` rows of n distances, nearest first (ties keep the lower
+// index): a running sorted top-k that a candidate enters only if it beats the k-th.
+void k_smallest(const float* dist, std::int64_t rows, std::int64_t n, int k, std::int64_t* out) {
+  std::vector<float> best_d(static_cast<size_t>(k));
+  std::vector<std::int64_t> best_j(static_cast<size_t>(k));
+  for (std::int64_t i = 0; i < rows; ++i) {
+    const float* row = dist + i * n;
+    int count = 0;
+    for (std::int64_t j = 0; j < n; ++j) {
+      const float d = row[j];
+      if (count == k && !(d < best_d[size_t(k - 1)])) continue;
+      int at = count < k ? count++ : k - 1;
+      while (at > 0 && d < best_d[size_t(at - 1)]) {
+        best_d[size_t(at)] = best_d[size_t(at - 1)];
+        best_j[size_t(at)] = best_j[size_t(at - 1)];
+        --at;
+      }
+      best_d[size_t(at)] = d;
+      best_j[size_t(at)] = j;
+    }
+    std::copy(best_j.begin(), best_j.end(), out + i * k);
+  }
+}
+
+// Squared distances from point i to every point of one block (x: C x N, channel-major).
+void distances_from(const float* __restrict x, std::int64_t C, std::int64_t N, std::int64_t i,
+                    float* __restrict dist) {
+  std::fill(dist, dist + N, 0.0f);
+  for (std::int64_t c = 0; c < C; ++c) {
+    const float* __restrict row = x + c * N;
+    const float xi = row[i];
+    for (std::int64_t j = 0; j < N; ++j) {
+      const float t = row[j] - xi;
+      dist[j] += t * t;
+    }
+  }
+}
+
+// Indices of each point's k nearest neighbours in feature space, nearest first (a point is
+// its own nearest). x: B x C x N -> B x N x k. Exact, by brute force as published (quadratic
+// in N). libtorch's topk over the N x N matrix took most of a block's time here, so the k
+// smallest are picked by k_smallest; the distances come from squared differences summed
+// channel by channel when there are few channels (the xyz neighbourhoods: the matrix product
+// with 3 channels is slow), else from |a|^2 + |b|^2 - 2ab by matrix product.
 torch::Tensor knn(const torch::Tensor& x, int k) {
-  const torch::Tensor inner = torch::matmul(x.transpose(2, 1), x);  // B x N x N
-  const torch::Tensor xx = (x * x).sum(1, true);                    // B x 1 x N
-  const torch::Tensor neg_dist = 2 * inner - xx - xx.transpose(2, 1);
-  return std::get<1>(neg_dist.topk(k, -1));
+  const torch::Tensor xc = x.detach().to(torch::kFloat32).contiguous();
+  const std::int64_t B = xc.size(0), C = xc.size(1), N = xc.size(2);
+  if (k > N) {
+    throw std::invalid_argument("knn: k = " + std::to_string(k) + " neighbours of " +
+                                std::to_string(N) + " points");
+  }
+  torch::Tensor idx = torch::empty({B, N, k}, torch::kInt64);
+  std::int64_t* out = idx.data_ptr<std::int64_t>();
+  if (C <= 8) {
+    const float* data = xc.data_ptr<float>();
+    std::vector<float> dist(static_cast<size_t>(N));
+    for (std::int64_t b = 0; b < B; ++b) {
+      for (std::int64_t i = 0; i < N; ++i) {
+        distances_from(data + b * C * N, C, N, i, dist.data());
+        k_smallest(dist.data(), 1, N, k, out + (b * N + i) * k);
+      }
+    }
+    return idx;
+  }
+  const torch::Tensor inner = torch::matmul(xc.transpose(2, 1), xc);  // B x N x N
+  const torch::Tensor xx = (xc * xc).sum(1, true);                    // B x 1 x N
+  const torch::Tensor dist = (xx + xx.transpose(2, 1) - 2 * inner).contiguous();
+  k_smallest(dist.data_ptr<float>(), B * N, N, k, out);
+  return idx;
 }
 
 // EdgeConv's edge features: concat(x_j - x_i, x_i) over the k neighbours j of each point i,
@@ -38,6 +100,29 @@ torch::Tensor edge_features(const torch::Tensor& x, const torch::Tensor& knn_on,
   const torch::Tensor neighbours = points.view({B * N, C}).index_select(0, flat).view({B, N, k, C});
   const torch::Tensor centre = points.view({B, N, 1, C}).expand({B, N, k, C});
   return torch::cat({neighbours - centre, centre}, 3).permute({0, 3, 1, 2}).contiguous();
+}
+
+// The first layer of an EdgeConv block (1x1 conv without bias, batch norm, leaky ReLU) on
+// the edge features of x, computed the cheap way for inference: W [x_j - x_i; x_i] is
+// W_a x_j + (W_b - W_a) x_i, so the convolution runs once per point (N) instead of once per
+// edge (N x k) and the neighbours' outputs are gathered. The same numbers as
+// block->forward(edge_features(x, knn_on, k)) up to rounding.
+torch::Tensor edge_layer_by_point(nn::Sequential& block, const torch::Tensor& x,
+                                  const torch::Tensor& knn_on, int k) {
+  const auto B = x.size(0), C = x.size(1), N = x.size(2);
+  const torch::Tensor W = block[0]->as<nn::Conv2d>()->weight.view({-1, 2 * C});  // out x 2C
+  const torch::Tensor Wa = W.slice(1, 0, C), Wb = W.slice(1, C, 2 * C);
+  const torch::Tensor per_neighbour = torch::matmul(Wa, x);  // B x out x N
+  const torch::Tensor per_centre = torch::matmul(Wb - Wa, x);
+  const auto out = W.size(0);
+  const torch::Tensor idx = knn(knn_on, k);  // B x N x k
+  const torch::Tensor base = torch::arange(B, idx.options()).view({-1, 1, 1}) * N;
+  const torch::Tensor flat = (idx + base).view(-1);
+  const torch::Tensor rows = per_neighbour.transpose(2, 1).contiguous().view({B * N, out});
+  const torch::Tensor gathered = rows.index_select(0, flat).view({B, N, k, out});
+  const torch::Tensor y =
+      gathered.permute({0, 3, 1, 2}) + per_centre.view({B, out, N, 1});  // B x out x N x k
+  return block[2]->as<nn::LeakyReLU>()->forward(block[1]->as<nn::BatchNorm2d>()->forward(y));
 }
 
 nn::Sequential conv2d(int in, int out) {
@@ -72,12 +157,18 @@ struct DgcnnNetImpl : nn::Module {
   torch::Tensor forward(const torch::Tensor& x) {
     const int k = config.k;
     const auto N = x.size(2);
-    torch::Tensor h = edge_features(x, x.slice(1, 0, 3), k);
-    h = conv2->forward(conv1->forward(h));
+    // Training builds every edge's features (autograd through the published form); inference
+    // runs each block's first layer per point (edge_layer_by_point).
+    const auto edge_layer = [&](nn::Sequential& block, const torch::Tensor& in,
+                                const torch::Tensor& knn_on) {
+      return is_training() ? block->forward(edge_features(in, knn_on, k))
+                           : edge_layer_by_point(block, in, knn_on, k);
+    };
+    torch::Tensor h = conv2->forward(edge_layer(conv1, x, x.slice(1, 0, 3)));
     const torch::Tensor x1 = std::get<0>(h.max(-1));
-    h = conv4->forward(conv3->forward(edge_features(x1, x1, k)));
+    h = conv4->forward(edge_layer(conv3, x1, x1));
     const torch::Tensor x2 = std::get<0>(h.max(-1));
-    h = conv5->forward(edge_features(x2, x2, k));
+    h = edge_layer(conv5, x2, x2);
     const torch::Tensor x3 = std::get<0>(h.max(-1));
     const torch::Tensor local = torch::cat({x1, x2, x3}, 1);
     torch::Tensor global = std::get<0>(conv6->forward(local).max(-1, true));
@@ -140,6 +231,35 @@ std::vector<float> edge_features(const std::vector<float>& x, int channels, int 
       torch::from_blob(const_cast<float*>(x.data()), {1, channels, points}, torch::kFloat32);
   const torch::Tensor e = rescue::edge_features(t, t, k).contiguous();
   return std::vector<float>(e.data_ptr<float>(), e.data_ptr<float>() + e.numel());
+}
+
+std::vector<std::int64_t> knn_by_topk(const std::vector<float>& x, int channels, int points,
+                                      int k) {
+  const torch::Tensor t =
+      torch::from_blob(const_cast<float*>(x.data()), {1, channels, points}, torch::kFloat32);
+  const torch::Tensor inner = torch::matmul(t.transpose(2, 1), t);
+  const torch::Tensor xx = (t * t).sum(1, true);
+  const torch::Tensor idx =
+      std::get<1>((2 * inner - xx - xx.transpose(2, 1)).topk(k, -1)).contiguous();
+  return std::vector<std::int64_t>(idx.data_ptr<std::int64_t>(),
+                                   idx.data_ptr<std::int64_t>() + idx.numel());
+}
+
+float edge_layer_forms_difference(int channels, int out_channels, int points, int k,
+                                  std::uint64_t seed) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(seed);
+  nn::Sequential block = conv2d(2 * channels, out_channels);
+  auto bn = block[1]->as<nn::BatchNorm2d>();
+  bn->running_mean.uniform_(-0.5, 0.5);
+  bn->running_var.uniform_(0.5, 2.0);
+  bn->weight.uniform_(-1.5, 1.5);  // negative scales too
+  bn->bias.uniform_(-0.5, 0.5);
+  block->eval();
+  const torch::Tensor x = torch::randn({2, channels, points});
+  const torch::Tensor per_edge = block->forward(rescue::edge_features(x, x, k));
+  const torch::Tensor per_point = edge_layer_by_point(block, x, x, k);
+  return (per_edge - per_point).abs().max().item<float>();
 }
 
 }  // namespace dgcnn_detail

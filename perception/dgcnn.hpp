@@ -47,6 +47,14 @@ std::vector<std::int64_t> knn(const std::vector<float>& x, int channels, int poi
 // EdgeConv's input: for each point i and neighbour j, concat(x_j - x_i, x_i); returned as
 // 2C x N x k (channel-major), neighbours found on x itself.
 std::vector<float> edge_features(const std::vector<float>& x, int channels, int points, int k);
+// The published form of knn: libtorch's N x N matrix product and topk (the reference the
+// faster knn is checked against).
+std::vector<std::int64_t> knn_by_topk(const std::vector<float>& x, int channels, int points, int k);
+// The largest difference between an EdgeConv block's first layer (conv, batch norm with
+// random statistics, leaky ReLU) computed per edge, as published and trained, and per point,
+// as inference computes it, on random weights and input (seeded).
+float edge_layer_forms_difference(int channels, int out_channels, int points, int k,
+                                  std::uint64_t seed);
 }  // namespace dgcnn_detail
 
 // Threads libtorch uses (it defaults to one on this machine kind).

@@ -28,11 +28,14 @@ class RgbdCamera {
   const CameraParams& params() const { return params_; }
   // Optical frame in the chassis frame: mount * (x right, y down, z forward).
   const Transform& T_body_camera() const { return T_body_camera_; }
+  // Frames so far, rendered or skipped (the sensor's frame counter).
   std::int64_t frames_captured() const { return frames_; }
 
   // Renders the view from the chassis pose T_world_body and applies the sensor model.
   void capture(OffscreenRenderer& renderer, const Transform& T_world_body, double time_s,
                RenderMode mode, CameraFrame& frame);
+  // Counts a frame that nobody reads without rendering it (its index is used up).
+  void skip() { ++frames_; }
 
   // Applies range gating and noise to an exact depth image in place.
   void apply_sensor_model(DepthImage& depth);

@@ -19,6 +19,8 @@ set(RESCUE_TESTS
   semantic_map_test
   topology_test
   route_follower_test
+  scenario_test
+  module_timing_test
   detection_test
   victim_locator_test
 )
@@ -39,3 +41,13 @@ add_test(NAME cli_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rescue>
                  ${PROJECT_SOURCE_DIR}/assets)
 set_tests_properties(cli_test PROPERTIES TIMEOUT 300 ENVIRONMENT "${RESCUE_TEST_ENV}")
+
+# The shipped short scenarios, end to end through `rescue scenario` (about 40 s): the full
+# mission on the small arena with the shipped sensing and with noisy sensing, and their
+# expectations.
+add_test(NAME scenarios_small
+         COMMAND $<TARGET_FILE:rescue> scenario
+                 ${PROJECT_SOURCE_DIR}/assets/scenarios/small_6x4.yaml
+                 ${PROJECT_SOURCE_DIR}/assets/scenarios/small_noisy_sensing.yaml
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/scenarios_out)
+set_tests_properties(scenarios_small PROPERTIES TIMEOUT 600 ENVIRONMENT "${RESCUE_TEST_ENV}")

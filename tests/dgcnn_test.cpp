@@ -1,11 +1,13 @@
 // The DGCNN segmenter: its building blocks against hand-computed cases, training that lowers
 // the loss, weights files and their manifest, determinism, and the shipped weights' accuracy.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
+#include "engine/random.hpp"
 #include "perception/dgcnn.hpp"
 #include "test_scenes.hpp"
 
@@ -30,6 +32,33 @@ TEST(Dgcnn, KnnFindsTheNearestPointsNearestFirst) {
                                               3, 4, 2,   // 7: itself, 8, 3
                                               4, 3, 2};  // 8: itself, 7, 3
   EXPECT_EQ(idx, expected);
+}
+
+TEST(Dgcnn, KnnPicksTheSameNeighboursAsThePublishedMatrixForm) {
+  // Random blocks of 3 channels (the xyz neighbourhoods, summed differences) and 32 (the
+  // feature neighbourhoods, by matrix product): the same neighbour sets as topk over the
+  // N x N matrix (ties have probability zero with random floats).
+  Rng rng(3);
+  for (int channels : {3, 32}) {
+    const int points = 300, k = 16;
+    std::vector<float> x(size_t(channels * points));
+    for (float& v : x) v = float(rng.normal());
+    std::vector<std::int64_t> ours = dgcnn_detail::knn(x, channels, points, k);
+    std::vector<std::int64_t> published = dgcnn_detail::knn_by_topk(x, channels, points, k);
+    for (int i = 0; i < points; ++i) {
+      EXPECT_EQ(ours[size_t(i * k)], i) << "a point is its own nearest neighbour";
+      std::sort(ours.begin() + i * k, ours.begin() + (i + 1) * k);
+      std::sort(published.begin() + i * k, published.begin() + (i + 1) * k);
+    }
+    EXPECT_EQ(ours, published) << channels << " channels";
+  }
+}
+
+TEST(Dgcnn, InferenceComputesTheFirstEdgeLayerPerPointWithTheSameResult) {
+  // Per point, W [x_j - x_i; x_i] = W_a x_j + (W_b - W_a) x_i: equal up to float rounding
+  // (1e-4 on outputs of order 1).
+  EXPECT_LT(dgcnn_detail::edge_layer_forms_difference(6, 32, 200, 16, 1), 1e-4f);
+  EXPECT_LT(dgcnn_detail::edge_layer_forms_difference(32, 32, 200, 16, 2), 1e-4f);
 }
 
 TEST(Dgcnn, EdgeFeaturesAreNeighbourMinusCentreThenCentre) {

@@ -36,7 +36,8 @@ TEST(MetricMap, SmallArenaRouteWithoutNoiseMeetsTheTargets) {
   EXPECT_GE(m["occupied_recall"].get<double>(), 0.90);     // issue 3's target
   EXPECT_EQ(m["occupied_called_free"].get<size_t>(), 0u);  // issue 3's target
   EXPECT_GT(m["surface_coverage"].get<double>(), 0.4);
-  EXPECT_EQ(m["frames"], result.report["frames"]);
+  // Every 3rd camera frame (10 Hz; no navigation phase without the semantic map).
+  EXPECT_EQ(m["frames"].get<int>(), (result.report["frames"].get<int>() + 2) / 3);
   const auto& skipped = m["skipped_points"];
   EXPECT_GT(skipped["invalid_depth"].get<size_t>(), 0u);  // nearer than 0.8 m or beyond 3.5 m
 }

@@ -1,5 +1,6 @@
 // Scenario tests: the real mission code through the real loop on the shipped small arena.
 
+#include <algorithm>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -45,6 +46,44 @@ TEST(Mission, SmallArenaCompletesItsRoute) {
                           "frames", "distance_m", "route_completed", "final_pose"}) {
     EXPECT_TRUE(r.contains(key)) << key;
   }
+  // Every top-level field is one a scenario's expectation may name.
+  const std::vector<std::string>& known = report_fields();
+  for (const auto& [key, value] : r.items()) {
+    EXPECT_NE(std::find(known.begin(), known.end(), key), known.end()) << key;
+  }
+}
+
+TEST(Mission, TheReportTimesEveryModuleAndRendersOnlyWhatIsRead) {
+  MissionOptions options = small_mission();
+  options.max_sim_time_s = 20.0;
+  const MissionResult result = run_mission(options);
+  const nlohmann::json& r = result.report;
+  const nlohmann::json& t = r["timing"];
+  for (const char* module : {"setup", "physics", "controller", "render_full", "render_depth",
+                             "metric_map", "victim_detector", "victims_in_view", "other"}) {
+    ASSERT_TRUE(t.contains(module)) << module << " in " << t.dump(2);
+    EXPECT_GT(t[module]["calls"].get<std::int64_t>(), 0) << module;
+    EXPECT_GE(t[module]["ms_total"].get<double>(), 0.0) << module;
+  }
+  // Physics at 240 Hz and the controller at 30 Hz over the 20 s (one tick either way).
+  EXPECT_NEAR(t["physics"]["calls"].get<double>(), 240 * 20, 1);
+  EXPECT_NEAR(t["controller"]["calls"].get<double>(), 30 * 20, 1);
+  // The main thread's modules and `other` add up to the wall time (the shares to 1).
+  double shares = 0.0;
+  for (const auto& [module, entry] : t.items()) {
+    if (entry["thread"] == "main") shares += entry["share_of_wall"].get<double>();
+  }
+  EXPECT_NEAR(shares, 1.0, 1e-6);
+  // The camera's 600 frames: every 6th in full (the detector's colour, the truth's labels),
+  // the other 3rd ones depth only (the metric map at 10 Hz), the rest not rendered at all.
+  const nlohmann::json& f = r["frames_rendered"];
+  EXPECT_EQ(r["frames"].get<int>(), 600);
+  EXPECT_EQ(f["full"].get<int>(), 100);
+  EXPECT_EQ(f["depth_only"].get<int>(), 100);
+  EXPECT_EQ(f["skipped"].get<int>(), 400);
+  EXPECT_EQ(r["metric_map"]["frames"].get<int>(), 200);
+  EXPECT_DOUBLE_EQ(r["rates_hz"]["metric_map"].get<double>(), 10.0);
+  EXPECT_DOUBLE_EQ(r["rates_hz"]["victim_detector"].get<double>(), 5.0);
 }
 
 TEST(Mission, ReportIsWrittenAtomicallyIntoTheArenaFolder) {
@@ -61,10 +100,14 @@ TEST(Mission, ReportIsWrittenAtomicallyIntoTheArenaFolder) {
   for (const auto& entry : std::filesystem::directory_iterator(options.out_dir / "small_6x4")) {
     files.insert(entry.path().filename().string());
   }
-  // The report and the metric map's exports; no temporary file may be left behind.
-  EXPECT_EQ(files,
-            (std::set<std::string>{"report.json", "metric_map.grid", "metric_map.bt",
-                                   "metric_map_occupied.ply", "metric_map_top.png", "victims"}));
+  // The report, the metric map's exports and pictures; no temporary file may be left behind.
+  EXPECT_EQ(files, (std::set<std::string>{"report.json", "metric_map.grid", "metric_map.bt",
+                                          "metric_map_occupied.ply", "metric_map_top.png",
+                                          "victims", "pictures"}));
+  // The route was not completed: the map's picture at its end only.
+  EXPECT_GT(std::filesystem::file_size(options.out_dir / "small_6x4" / "pictures" /
+                                       "metric_map_3d_100.png"),
+            10000u);
   std::filesystem::remove_all(options.out_dir);
 }
 

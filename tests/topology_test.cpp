@@ -353,6 +353,21 @@ TEST(Navigator, DrivesNodeByNodeRoundTheWallToTheGoal) {
   EXPECT_EQ(nav.first_plan(), (std::vector<int>{0, 1, 2, 3}));
 }
 
+TEST(Navigator, TwoNodesCloserThanTwiceTheToleranceDoNotTrapTheRobot) {
+  // Nodes 1 and 2 are 0.15 m apart (tolerance 0.12 m): standing at 2 the robot is still
+  // nearest 1. Replanning from the nearest node led back to 2 for ever (the large arena's maps
+  // once); replanning from the node just reached drives on.
+  Topology t = chain();
+  t.nodes.insert(t.nodes.begin() + 2, TopoNode{{0.65, 2.6, 0}, 3, -1});
+  t.edges = {{0, 1, 2.1}, {1, 2, 0.15}, {2, 3, 2.85}, {3, 4, 2.1}};
+  const ControllerParams controller;
+  Navigator nav(controller, NavigationOptions{}, t, wall_map(), {3.5, 0.8});
+  drive(nav, {0.5, 0.4, 1.57}, 200.0);
+  ASSERT_TRUE(nav.done());
+  EXPECT_TRUE(nav.goal_reached()) << nav.end_reason();
+  EXPECT_LE(nav.report()["nodes_reached"].get<int>(), 6) << nav.report()["legs"].dump();
+}
+
 TEST(Navigator, ARobotThatCannotMoveEndsStuckInsteadOfHanging) {
   NavigationOptions options;
   options.max_tries = 2;

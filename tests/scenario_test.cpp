@@ -1,0 +1,171 @@
+// Scenario files: the shipped ones load, bad ones are refused with the file, line and field,
+// and expectations are checked against a report without ever passing silently. (The shipped
+// small scenarios are run end to end by the `scenarios_small` test.)
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "app/scenario.hpp"
+#include "engine/yaml_fields.hpp"
+#include "test_scenes.hpp"
+
+namespace rescue {
+namespace {
+
+class ScenarioFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("rescue_scenario_test_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  // Writes a scenario over the shipped small arena: `body` follows the arena line.
+  std::filesystem::path write(const std::string& body) {
+    const auto path = dir_ / "s.yaml";
+    std::ofstream(path) << "format: rescue-scenario/1\n"
+                        << "arena: " << test::asset("arenas/small_6x4.yaml").string() << "\n"
+                        << body;
+    return path;
+  }
+
+  // The error load_scenario throws for `body` (empty if it loads).
+  std::string error_of(const std::string& body) {
+    try {
+      load_scenario(write(body));
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  }
+
+  std::filesystem::path dir_;
+};
+
+TEST_F(ScenarioFiles, EveryShippedScenarioLoads) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::asset("scenarios"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Scenario s = load_scenario(entry.path());
+    EXPECT_FALSE(s.expectations.empty()) << entry.path();
+    EXPECT_TRUE(s.mission.arena.has_value());
+    ++count;
+  }
+  EXPECT_GE(count, 4);  // both arenas, noisy sensing, a generated arena
+}
+
+TEST_F(ScenarioFiles, OverridesReachTheMission) {
+  const Scenario s = load_scenario(write(R"(name: quick
+seed: 9
+route: [[0.6, 1.8], [1.5, 1.2]]
+goal: [1.0, 1.0]
+sensing:
+  depth_noise_scale: 2.0
+  odometry: {gyro_bias: 0.001}
+rates: {metric_map: 15, victim_detector: 10, semantic_points: 30, segmentation_passes: 1}
+modules: {navigate: false}
+expect:
+  - route_completed == true
+)"));
+  EXPECT_EQ(s.name, "quick");
+  EXPECT_EQ(s.mission.seed, 9u);
+  ASSERT_EQ(s.mission.arena->route_m.size(), 2u);
+  EXPECT_EQ(s.mission.arena->goal_m, Eigen::Vector2d(1.0, 1.0));
+  const RobotParams shipped = load_robot_params(test::asset("robots/p3at.yaml"));
+  EXPECT_DOUBLE_EQ(s.mission.robot->camera.noise.a_m, 2.0 * shipped.camera.noise.a_m);
+  EXPECT_DOUBLE_EQ(s.mission.robot->camera.noise.b_per_m, 2.0 * shipped.camera.noise.b_per_m);
+  EXPECT_DOUBLE_EQ(s.mission.robot->odometry.gyro_bias_radps, 0.001);
+  EXPECT_EQ(s.mission.map.every_n_frames, 2);  // 15 Hz of the 30 Hz camera
+  EXPECT_EQ(s.mission.victims.every_n_frames, 3);
+  EXPECT_EQ(s.mission.semantic.every_n_frames, 1);
+  EXPECT_DOUBLE_EQ(s.mission.semantic.segment_every_s, 1.0);
+  EXPECT_FALSE(s.mission.navigate);
+  EXPECT_TRUE(s.mission.victim_search);
+}
+
+TEST_F(ScenarioFiles, BadFilesAreRefusedWithTheLineAndField) {
+  // Each: the body, then what the message must contain.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"expect: [route_completed == true]\nspeed: 3\n", "s.yaml:4: speed: unknown field"},
+      {"expect:\n  - victims.fonud >= 3 and more\n", "s.yaml:4: expect[0]:"},
+      {"expect:\n  - victim.found >= 3\n", "'victim' is not a field of the report"},
+      {"expect:\n  - navigation.goal_reached >= true\n", "'>=' compares numbers"},
+      {"expect:\n  - victims.found\n", "expected '<report field> <op> <value>'"},
+      {"rates: {metric_map: 7}\nexpect: [route_completed == true]\n",
+       "rates.metric_map: expected a rate that divides the camera's 30 Hz"},
+      {"route: [[0.6, 1.8], [9.0, 1.0]]\nexpect: [route_completed == true]\n",
+       "s.yaml:3: route[1]: expected a point on the arena's floor"},
+      {"goal: [1.0]\nexpect: [route_completed == true]\n", "goal: expected a list of 2 numbers"},
+      {"sensing: {odometry: {gyro_drift: 1}}\nexpect: [route_completed == true]\n",
+       "sensing.odometry.gyro_drift: unknown field"},
+      {"generated_arena: {seed: 3}\nexpect: [route_completed == true]\n",
+       "expected exactly one of 'arena'"},
+      {"seed: 1\n", "missing required field 'expect'"},
+      {"expect: []\n", "expect: expected a list of expectations"},
+  };
+  for (const auto& [body, expected] : cases) {
+    const std::string error = error_of(body);
+    EXPECT_NE(error.find(expected), std::string::npos)
+        << "body:\n"
+        << body << "error: " << error << "\nexpected: " << expected;
+  }
+}
+
+TEST_F(ScenarioFiles, AMissingArenaFileIsNamed) {
+  const auto path = dir_ / "s.yaml";
+  std::ofstream(path) << "format: rescue-scenario/1\narena: nowhere.yaml\nexpect: [seed == 1]\n";
+  try {
+    load_scenario(path);
+    FAIL() << "loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("nowhere.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Expectations, AreMetFallShortOrCannotBeChecked) {
+  const nlohmann::json report = {
+      {"route_completed", true},
+      {"stop_reason", "route_completed"},
+      {"victims", {{"found", 3}, {"max_error_m", 0.25}, {"list", {{{"frames", 7}}}}}}};
+  auto expectation = [](std::string field, std::string op, nlohmann::json value) {
+    Expectation e;
+    e.field = std::move(field);
+    e.op = std::move(op);
+    e.value = std::move(value);
+    e.text = e.field + " " + e.op + " " + e.value.dump();
+    return e;
+  };
+  const std::vector<Expectation> expectations = {
+      expectation("victims.found", ">=", 3),                // met
+      expectation("victims.found", ">", 3),                 // short
+      expectation("victims.max_error_m", "<=", 0.3),        // met
+      expectation("route_completed", "==", true),           // met
+      expectation("route_completed", "!=", true),           // short
+      expectation("stop_reason", "==", "route_completed"),  // met (a text)
+      expectation("victims.list.0.frames", "==", 7),        // met (a list element)
+      expectation("victims.list.1.frames", "==", 7),        // no element 1
+      expectation("victims.fonud", ">=", 3),                // no such field
+      expectation("route_completed", ">=", 1),              // not a number
+      expectation("stop_reason", "==", true),               // not comparable
+  };
+  const std::vector<ExpectationOutcome> o = check_expectations(expectations, report);
+  ASSERT_EQ(o.size(), expectations.size());
+  const std::vector<bool> met = {true, false, true,  true,  false, true,
+                                 true, false, false, false, false};
+  const std::vector<bool> problem = {false, false, false, false, false, false,
+                                     false, true,  true,  true,  true};
+  for (size_t i = 0; i < o.size(); ++i) {
+    EXPECT_EQ(o[i].met, met[i]) << expectations[i].text;
+    EXPECT_EQ(!o[i].problem.empty(), problem[i]) << expectations[i].text << ": " << o[i].problem;
+  }
+  // The missing field's message names where the path ended and what is there.
+  EXPECT_NE(o[8].problem.find("under victims (which has: found, list, max_error_m)"),
+            std::string::npos)
+      << o[8].problem;
+  EXPECT_EQ(o[1].actual, 3);
+}
+
+}  // namespace
+}  // namespace rescue
