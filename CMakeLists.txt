@@ -39,9 +39,10 @@ find_package(Threads REQUIRED)
 find_package(octomap REQUIRED)
 
 # Debian's OpenCV CMake config comes only with the full libopencv-dev; the project needs just
-# core, imgproc, imgcodecs and objdetect (the HOG baseline), so they are found directly.
+# core, imgproc, imgcodecs, objdetect (the HOG baseline) and videoio (the mission's video), so
+# they are found directly.
 find_path(OPENCV_INCLUDE_DIR opencv2/imgcodecs.hpp PATH_SUFFIXES opencv4 REQUIRED)
-foreach(module core imgproc imgcodecs objdetect)
+foreach(module core imgproc imgcodecs objdetect videoio)
   find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
   list(APPEND OPENCV_LIBRARIES ${OPENCV_${module}_LIBRARY})
 endforeach()

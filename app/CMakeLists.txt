@@ -1,5 +1,7 @@
 # app: wires the modules into runs (simulation, mission, frame dumps, benchmarks) and the
 # `rescue` program. The only module that sees all the others.
+# GLFW: the optional window (`rescue mission --window`).
+find_package(glfw3 REQUIRED)
 add_library(rescue_app
   bench.cpp
   det_commands.cpp
@@ -9,6 +11,8 @@ add_library(rescue_app
   map_bench.cpp
   metric_mapper.cpp
   mission.cpp
+  mission_video.cpp
+  mission_window.cpp
   navigator.cpp
   map_pictures.cpp
   octomap_export.cpp
@@ -28,7 +32,7 @@ target_compile_definitions(rescue_app PRIVATE
 target_link_libraries(rescue_app
   PUBLIC rescue_world rescue_robot rescue_mapping rescue_perception rescue_seg
          nlohmann_json::nlohmann_json
-  PRIVATE rescue_warnings rescue_opencv ${OCTOMAP_LIBRARIES})
+  PRIVATE rescue_warnings rescue_opencv glfw ${OCTOMAP_LIBRARIES})
 target_include_directories(rescue_app SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 # OctoMap prints debug lines from its headers unless NDEBUG (asserts stay on here) or this.
 target_compile_definitions(rescue_app PRIVATE OCTOMAP_NODEBUGOUT)

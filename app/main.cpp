@@ -146,6 +146,12 @@ int main(int argc, char** argv) {
                    "A column is segmented again once its points grew by this share")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  mission_cmd->add_flag("--video", mission.video,
+                        "Also write mission.avi: the camera with detections beside the map");
+  mission_cmd->add_flag("--window", mission.window,
+                        "Show the camera and the growing map in a window, at real-time pace");
+  bool no_pictures = false;
+  mission_cmd->add_flag("--no-pictures", no_pictures, "Leave out the 3D pictures of the maps");
   bool no_semantic = false;
   mission_cmd->add_flag("--no-semantic", no_semantic, "Leave out the semantic map (DGCNN)");
   bool no_navigate = false;
@@ -360,6 +366,7 @@ int main(int argc, char** argv) {
     if (*mission_cmd) {
       mission.depth_noise = !no_depth_noise;
       mission.semantic_map = !no_semantic;
+      mission.pictures = !no_pictures;
       mission.navigate = !no_navigate;
       mission.victim_search = !no_victims;
       mission.semantic.threads = mission.victims.threads = torch_threads;

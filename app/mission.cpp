@@ -10,6 +10,8 @@
 
 #include "app/image_files.hpp"
 #include "app/map_pictures.hpp"
+#include "app/mission_video.hpp"
+#include "app/mission_window.hpp"
 #include "app/progress_line.hpp"
 #include "app/truth_map.hpp"
 #include "engine/atomic_file.hpp"
@@ -180,6 +182,17 @@ MissionResult run_mission(const MissionOptions& options) {
       victim_options.model = assets_dir() / "models" / "victim_detector.pt";
     victims = std::make_unique<VictimMapper>(victim_options);
   }
+  std::unique_ptr<MissionVideo> video;
+  const std::filesystem::path video_path = options.out_dir / arena.name / "mission.avi";
+  if (options.video && options.write_files && mapper) {
+    std::filesystem::create_directories(video_path.parent_path());
+    video = std::make_unique<MissionVideo>(video_path, options.video_fps);
+  }
+  double window_ms = 0.0;  // showing and waiting for the wall clock
+  std::unique_ptr<MissionWindow> window;
+  if (options.window && mapper) window = std::make_unique<MissionWindow>(1280, 480);
+  const int video_every = std::max(1, options.victims.every_n_frames);
+  const auto viewing = [&] { return video || (window && window->open()); };
   // Loading the arena into physics and the renderer, voxelising the truth, loading networks.
   timing.add("setup", ms_since(wall_start));
   // The topological map as it grows during the mapping drive (the study's figure 18).
@@ -210,6 +223,7 @@ MissionResult run_mission(const MissionOptions& options) {
   // the victims and the semantic points' scoring, colour for the detector, depth for the map.
   // The navigation phase reads no frames (the maps are the mapping drive's).
   sim.set_frame_need([&](std::int64_t index) {
+    if (viewing() && every(index, video_every)) return FrameNeed::full;
     if (!mapping_phase) return FrameNeed::none;
     if (every(index, visibility_every) ||
         (semantic && every(index, options.semantic.every_n_frames)) ||
@@ -218,8 +232,34 @@ MissionResult run_mission(const MissionOptions& options) {
     }
     return map_due(index) ? FrameNeed::depth : FrameNeed::none;
   });
+  // The video's and the window's frame: the camera with this frame's detections beside the
+  // map. The window's wait for the wall clock is timed apart (it is the viewer's pace).
+  const auto add_view_frame = [&](const CameraFrame& frame, bool detected) {
+    ColorImage view;
+    {
+      const ModuleTiming::Scope timed(timing, "video");
+      char caption[96];
+      std::snprintf(caption, sizeof caption, "%s  %.1f s  victims %zu",
+                    mapping_phase ? "mapping" : "navigation", frame.time_s,
+                    victims ? victims->found() : size_t(0));
+      static const std::vector<Detection> none;
+      view = compose_mission_view(
+          frame.color, detected && victims ? victims->last_detections() : none, mapper->grid(),
+          sim.steering_pose(),
+          victims ? victims->found_positions() : std::vector<Eigen::Vector3d>{}, caption);
+      if (video) video->add(view);
+    }
+    if (window && window->open()) {
+      const auto t0 = std::chrono::steady_clock::now();
+      window->show(view, frame.time_s);
+      window_ms += ms_since(t0);
+    }
+  };
   sim.set_frame_callback([&](const CameraFrame& frame) {
-    if (!mapping_phase) return;
+    if (!mapping_phase) {
+      if (viewing() && every(frame.index, video_every)) add_view_frame(frame, false);
+      return;
+    }
     if (!frame.labels.empty()) {
       const ModuleTiming::Scope timed(timing, "victims_in_view");
       visibility.observe(frame);
@@ -257,10 +297,12 @@ MissionResult run_mission(const MissionOptions& options) {
       const int blocks = semantic->segment_grown(frame.time_s);
       timing.add("segmentation", ms_since(t0), blocks);
     }
-    if (victims && victims->due(frame)) {
+    const bool detected = victims && victims->due(frame);
+    if (detected) {
       const ModuleTiming::Scope timed(timing, "victim_detector");
       victims->observe(frame, k, T_world_camera);
     }
+    if (viewing() && every(frame.index, video_every)) add_view_frame(frame, detected);
     if (pictures && next_step < 4 &&
         sim.follower().waypoints_reached() * 4 >= next_step * waypoint_count) {
       const ModuleTiming::Scope timed(timing, "pictures");
@@ -436,6 +478,13 @@ MissionResult run_mission(const MissionOptions& options) {
       for (const auto& n : navigation["planned_path"]) path.push_back(n.get<int>());
       write_topology_exports(result.report_path.parent_path(), *topology, mapper->grid(), path);
     }
+    if (video) {
+      const int frames = video->finish();
+      r["video"] = {{"file", video_path.filename().string()},
+                    {"frames", frames},
+                    {"fps", options.video_fps},
+                    {"every_n_camera_frames", video_every}};
+    }
   }
   {
     if (pictures) {
@@ -469,6 +518,12 @@ MissionResult run_mission(const MissionOptions& options) {
       }
     }
   }
+  if (window) {
+    r["window"] = {{"frames_shown", window->frames_shown()},
+                   {"closed_by_user", !window->open()},
+                   {"ms_showing_and_waiting", window_ms}};
+    timing.add("window", window_ms, window->frames_shown());
+  }
   // The whole run's wall time: set-up, the drive, planning, navigation, scoring and the exports
   // (all but writing report.json itself).
   const double wall_s = ms_since(wall_start) / 1000.0;
@@ -480,15 +535,38 @@ MissionResult run_mission(const MissionOptions& options) {
 }
 
 const std::vector<std::string>& report_fields() {
-  static const std::vector<std::string> fields = {
-      "arena",           "arena_file",  "robot_file",        "seed",
-      "sim_time_s",      "frames",      "frames_rendered",   "distance_m",
-      "route_completed", "stop_reason", "waypoints_reached", "waypoints",
-      "final_pose",      "steered_by",  "depth_noise",       "mapped_by",
-      "odometry",        "rates_hz",    "victims_in_view",   "metric_map",
-      "semantic",        "victims",     "topology",          "navigation",
-      "pose_hash",       "renderer",    "wall_time_s",       "real_time_factor",
-      "timing",          "scenario"};
+  static const std::vector<std::string> fields = {"arena",
+                                                  "arena_file",
+                                                  "robot_file",
+                                                  "seed",
+                                                  "sim_time_s",
+                                                  "frames",
+                                                  "frames_rendered",
+                                                  "distance_m",
+                                                  "route_completed",
+                                                  "stop_reason",
+                                                  "waypoints_reached",
+                                                  "waypoints",
+                                                  "final_pose",
+                                                  "steered_by",
+                                                  "depth_noise",
+                                                  "mapped_by",
+                                                  "odometry",
+                                                  "rates_hz",
+                                                  "victims_in_view",
+                                                  "metric_map",
+                                                  "semantic",
+                                                  "victims",
+                                                  "topology",
+                                                  "navigation",
+                                                  "pose_hash",
+                                                  "renderer",
+                                                  "wall_time_s",
+                                                  "real_time_factor",
+                                                  "timing",
+                                                  "scenario",
+                                                  "video",
+                                                  "window"};
   return fields;
 }
 

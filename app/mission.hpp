@@ -47,6 +47,12 @@ struct MissionOptions {
   // The victim search during the mapping drive: detector, localisation, merge, score.
   // Off-screen pictures of the maps in out_dir/<arena>/pictures/ (README "Pictures").
   bool pictures = true;
+  // out_dir/<arena>/mission.avi: the camera with detections beside the map, one frame per
+  // detector frame of the whole mission, played at video_fps (15: three times real time).
+  bool video = false;
+  double video_fps = 15.0;
+  // The same view in a GLFW window at real-time pace (the simulation is unchanged).
+  bool window = false;
   bool victim_search = true;
   VictimMapOptions victims;  // victims.model empty: the shipped assets/models/victim_detector.pt
 };

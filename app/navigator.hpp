@@ -66,8 +66,8 @@ class Navigator {
   std::vector<int> plan_, first_plan_;     // node indices still to visit
   std::set<std::pair<int, int>> blocked_;  // edges given up on
   int from_node_ = -1;                     // the node the current leg starts from (-1: none)
-  int at_node_ = -1;  // the node just reached, where the next plan starts (-1: the nearest)
-  bool to_goal_ = false;                   // the current leg ends at the goal itself
+  int at_node_ = -1;      // the node just reached, where the next plan starts (-1: the nearest)
+  bool to_goal_ = false;  // the current leg ends at the goal itself
   Eigen::Vector2d target_m_ = Eigen::Vector2d::Zero();
   double leg_start_s_ = 0.0, leg_budget_s_ = 0.0, until_s_ = 0.0;
   int goal_snaps_ = 0;

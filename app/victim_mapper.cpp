@@ -32,6 +32,7 @@ void VictimMapper::observe(const CameraFrame& frame, const CameraIntrinsics& int
   detect_ms_ +=
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   ++detector_runs_;
+  last_detections_ = found;
   if (found.empty()) return;
   SeenFrame seen;
   for (const Detection& d : found) {
@@ -50,6 +51,12 @@ void VictimMapper::observe(const CameraFrame& frame, const CameraIntrinsics& int
   seen.color = frame.color;
   frames_[frame.index] = std::move(seen);
   keep_best_frames();
+}
+
+std::vector<Eigen::Vector3d> VictimMapper::found_positions() const {
+  std::vector<Eigen::Vector3d> positions;
+  for (const TrackedVictim& v : tracker_.victims()) positions.push_back(v.position_m);
+  return positions;
 }
 
 void VictimMapper::keep_best_frames() {

@@ -42,6 +42,10 @@ class VictimMapper {
   bool due(const CameraFrame& frame) const;
   // Victims found so far (tracks confirmed by enough detections).
   size_t found() const { return tracker_.victims().size(); }
+  // Their positions (map frame).
+  std::vector<Eigen::Vector3d> found_positions() const;
+  // The detections of the last frame the detector ran on (for the video).
+  const std::vector<Detection>& last_detections() const { return last_detections_; }
 
   // The report section `victims`: true_count, found, false_victims, mean and max error, and
   // the list of found victims (position, frames, confidence, the true victim matched).
@@ -62,6 +66,7 @@ class VictimMapper {
   VictimDetector detector_;
   VictimTracker tracker_;
   std::map<std::int64_t, SeenFrame> frames_;  // frames that hold a track's best view
+  std::vector<Detection> last_detections_;
   std::int64_t detector_runs_ = 0, detections_ = 0;
   double detect_ms_ = 0;
 };

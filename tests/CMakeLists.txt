@@ -51,3 +51,8 @@ add_test(NAME scenarios_small
                  ${PROJECT_SOURCE_DIR}/assets/scenarios/small_noisy_sensing.yaml
                  --out ${CMAKE_CURRENT_BINARY_DIR}/scenarios_out)
 set_tests_properties(scenarios_small PROPERTIES TIMEOUT 600 ENVIRONMENT "${RESCUE_TEST_ENV}")
+
+# The optional window under a virtual X server (xvfb-run, from the package xvfb).
+add_test(NAME window_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/window_test.sh $<TARGET_FILE:rescue>)
+set_tests_properties(window_test PROPERTIES TIMEOUT 300 ENVIRONMENT "${RESCUE_TEST_ENV}")

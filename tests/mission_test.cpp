@@ -90,6 +90,7 @@ TEST(Mission, ReportIsWrittenAtomicallyIntoTheArenaFolder) {
   MissionOptions options = small_mission();
   options.write_files = true;
   options.max_sim_time_s = 3.0;
+  options.video = true;
   options.out_dir = std::filesystem::temp_directory_path() / "rescue_mission_test";
   std::filesystem::remove_all(options.out_dir);
   const MissionResult result = run_mission(options);
@@ -103,7 +104,11 @@ TEST(Mission, ReportIsWrittenAtomicallyIntoTheArenaFolder) {
   // The report, the metric map's exports and pictures; no temporary file may be left behind.
   EXPECT_EQ(files, (std::set<std::string>{"report.json", "metric_map.grid", "metric_map.bt",
                                           "metric_map_occupied.ply", "metric_map_top.png",
-                                          "victims", "pictures"}));
+                                          "victims", "pictures", "mission.avi"}));
+  // The video: a frame per detector frame (every 6th of the 90 camera frames), renamed from
+  // its temporary name once complete.
+  EXPECT_EQ(result.report["video"]["frames"].get<int>(), 15);
+  EXPECT_GT(std::filesystem::file_size(options.out_dir / "small_6x4" / "mission.avi"), 100000u);
   // The route was not completed: the map's picture at its end only.
   EXPECT_GT(std::filesystem::file_size(options.out_dir / "small_6x4" / "pictures" /
                                        "metric_map_3d_100.png"),
