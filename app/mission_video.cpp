@@ -15,22 +15,22 @@ namespace {
 
 constexpr int kPanelWidth = 640, kPanelHeight = 480;
 
-cv::Mat to_bgr(const ColorImage& image) {
-  cv::Mat mat(image.height, image.width, CV_8UC3);
-  for (int v = 0; v < image.height; ++v) {
-    for (int u = 0; u < image.width; ++u) {
-      const Rgb8 p = image.at(u, v);
-      mat.at<cv::Vec3b>(v, u) = cv::Vec3b(p.b, p.g, p.r);
-    }
-  }
-  return mat;
+// OpenCV's view of an image's pixels, no copy: Rgb8 is packed, so the rows are 8-bit r, g, b
+// (colours given to OpenCV's drawing are in that order here).
+cv::Mat rgb_mat(const ColorImage& image) {
+  static_assert(sizeof(Rgb8) == 3, "Rgb8 must be packed for OpenCV to read it");
+  return cv::Mat(image.height, image.width, CV_8UC3,
+                 const_cast<Rgb8*>(image.pixels.data()));  // NOLINT: written only through `canvas`
 }
+
+const cv::Scalar kVictimColour(220, 30, 200), kRobotColour(0, 200, 255);
 
 }  // namespace
 
 struct MissionVideo::Impl {
   std::filesystem::path path, temporary;
   cv::VideoWriter writer;
+  cv::Mat bgr;  // the frame in the writer's channel order, reused
   int frames = 0;
   bool finished = false;
 };
@@ -60,59 +60,53 @@ ColorImage compose_mission_view(const ColorImage& camera, const std::vector<Dete
                                 const OccupancyGrid& grid, const Pose2& robot,
                                 const std::vector<Eigen::Vector3d>& found,
                                 const std::string& caption) {
-  cv::Mat frame(kPanelHeight, 2 * kPanelWidth, CV_8UC3, cv::Scalar(40, 40, 40));
+  ColorImage view(2 * kPanelWidth, kPanelHeight);
+  std::fill(view.pixels.begin(), view.pixels.end(), Rgb8{40, 40, 40});
+  cv::Mat canvas = rgb_mat(view);
   // Left: the camera with the detector's boxes and scores.
   if (!camera.empty()) {
-    cv::Mat view = to_bgr(camera);
-    if (view.cols != kPanelWidth || view.rows != kPanelHeight) {
-      cv::resize(view, view, cv::Size(kPanelWidth, kPanelHeight));
-    }
+    cv::Mat left = canvas(cv::Rect(0, 0, kPanelWidth, kPanelHeight));
+    cv::resize(rgb_mat(camera), left, left.size());
     const double sx = double(kPanelWidth) / camera.width, sy = double(kPanelHeight) / camera.height;
     for (const Detection& d : detections) {
       const cv::Rect box(int(d.box.x0 * sx), int(d.box.y0 * sy), int((d.box.x1 - d.box.x0) * sx),
                          int((d.box.y1 - d.box.y0) * sy));
-      cv::rectangle(view, box, cv::Scalar(200, 30, 220), 2);
-      cv::putText(view, std::to_string(int(std::lround(100 * d.score))) + "%",
+      cv::rectangle(left, box, kVictimColour, 2);
+      cv::putText(left, std::to_string(int(std::lround(100 * d.score))) + "%",
                   cv::Point(box.x, std::max(12, box.y - 4)), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                  cv::Scalar(200, 30, 220), 1, cv::LINE_AA);
+                  kVictimColour, 1, cv::LINE_AA);
     }
-    view.copyTo(frame(cv::Rect(0, 0, kPanelWidth, kPanelHeight)));
   }
   // Right: the top-down metric map, scaled to fit, with the robot and the victims found.
   const GridSpec& spec = grid.spec();
-  cv::Mat map = to_bgr(top_down_view(grid, 1));
+  const ColorImage top = top_down_view(grid, 1);
   const double scale =
-      std::min(double(kPanelWidth) / map.cols, double(kPanelHeight - 40) / map.rows);
-  cv::resize(map, map, cv::Size(), scale, scale, cv::INTER_NEAREST);
-  const int left = kPanelWidth + (kPanelWidth - map.cols) / 2, top = 30;
-  map.copyTo(frame(cv::Rect(left, top, map.cols, map.rows)));
+      std::min(double(kPanelWidth) / top.width, double(kPanelHeight - 40) / top.height);
+  const cv::Size size(int(top.width * scale), int(top.height * scale));
+  const int left = kPanelWidth + (kPanelWidth - size.width) / 2, top_row = 30;
+  cv::Mat map = canvas(cv::Rect(left, top_row, size.width, size.height));
+  cv::resize(rgb_mat(top), map, size, 0, 0, cv::INTER_NEAREST);
   const auto pixel = [&](double x_m, double y_m) {
     const double u = (x_m - spec.origin_m.x()) / spec.resolution_m * scale;
     const double v = (spec.dims.y() - (y_m - spec.origin_m.y()) / spec.resolution_m) * scale;
-    return cv::Point(left + int(u), top + int(v));
+    return cv::Point(left + int(u), top_row + int(v));
   };
   for (const Eigen::Vector3d& p : found) {
-    cv::circle(frame, pixel(p.x(), p.y()), 6, cv::Scalar(200, 30, 220), cv::FILLED, cv::LINE_AA);
+    cv::circle(canvas, pixel(p.x(), p.y()), 6, kVictimColour, cv::FILLED, cv::LINE_AA);
   }
   const cv::Point at = pixel(robot.x_m, robot.y_m);
   const cv::Point ahead =
       pixel(robot.x_m + 0.5 * std::cos(robot.yaw_rad), robot.y_m + 0.5 * std::sin(robot.yaw_rad));
-  cv::circle(frame, at, 5, cv::Scalar(255, 200, 0), cv::FILLED, cv::LINE_AA);
-  cv::line(frame, at, ahead, cv::Scalar(255, 200, 0), 2, cv::LINE_AA);
-  cv::putText(frame, caption, cv::Point(kPanelWidth + 10, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55,
+  cv::circle(canvas, at, 5, kRobotColour, cv::FILLED, cv::LINE_AA);
+  cv::line(canvas, at, ahead, kRobotColour, 2, cv::LINE_AA);
+  cv::putText(canvas, caption, cv::Point(kPanelWidth + 10, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55,
               cv::Scalar(235, 235, 235), 1, cv::LINE_AA);
-  ColorImage view(frame.cols, frame.rows);
-  for (int v = 0; v < frame.rows; ++v) {
-    for (int u = 0; u < frame.cols; ++u) {
-      const cv::Vec3b p = frame.at<cv::Vec3b>(v, u);
-      view.at(u, v) = Rgb8{p[2], p[1], p[0]};
-    }
-  }
   return view;
 }
 
 void MissionVideo::add(const ColorImage& view) {
-  impl_->writer.write(to_bgr(view));
+  cv::cvtColor(rgb_mat(view), impl_->bgr, cv::COLOR_RGB2BGR);  // the writer takes BGR
+  impl_->writer.write(impl_->bgr);
   ++impl_->frames;
 }
 
