@@ -182,15 +182,16 @@ MissionResult run_mission(const MissionOptions& options) {
       victim_options.model = assets_dir() / "models" / "victim_detector.pt";
     victims = std::make_unique<VictimMapper>(victim_options);
   }
+  // The window first: without a display the mission stops before anything is written.
+  double window_ms = 0.0;  // showing and waiting for the wall clock
+  std::unique_ptr<MissionWindow> window;
+  if (options.window && mapper) window = std::make_unique<MissionWindow>(1280, 480);
   std::unique_ptr<MissionVideo> video;
   const std::filesystem::path video_path = options.out_dir / arena.name / "mission.avi";
   if (options.video && options.write_files && mapper) {
     std::filesystem::create_directories(video_path.parent_path());
     video = std::make_unique<MissionVideo>(video_path, options.video_fps);
   }
-  double window_ms = 0.0;  // showing and waiting for the wall clock
-  std::unique_ptr<MissionWindow> window;
-  if (options.window && mapper) window = std::make_unique<MissionWindow>(1280, 480);
   const int video_every = std::max(1, options.victims.every_n_frames);
   const auto viewing = [&] { return video || (window && window->open()); };
   // Loading the arena into physics and the renderer, voxelising the truth, loading networks.
@@ -200,7 +201,7 @@ MissionResult run_mission(const MissionOptions& options) {
   double next_history_s = options.topology.history_every_s;
   size_t nodes_so_far = 0;
   const bool navigate = options.navigate && semantic;
-  // Where the robot believes it has driven (x, y and the ground's z), at the camera's rate.
+  // Where the robot believes it has driven (x, y and the ground's z), on every frame read.
   std::vector<Eigen::Vector3d> track;
   bool mapping_phase = true;
   const double chassis_z = robot.chassis.clearance_m + 0.5 * robot.chassis.size_m.z();

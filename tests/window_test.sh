@@ -36,7 +36,7 @@ else
 fi
 
 # No display: a clear reason, exit 1, nothing written.
-env -u DISPLAY -u WAYLAND_DISPLAY "$rescue" mission --window --out "$work/nodisplay" \
+env -u DISPLAY -u WAYLAND_DISPLAY "$rescue" mission --window --video --out "$work/nodisplay" \
   >"$work/stdout" 2>"$work/stderr"
 status=$?
 [[ $status -eq 1 ]] || fail "no display: exit $status, expected 1"
