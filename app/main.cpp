@@ -141,6 +141,9 @@ int main(int argc, char** argv) {
                    "Simulated seconds between two segmentation passes")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  mission_cmd->add_flag("--segment-beside", mission.semantic.background,
+                        "Run the DGCNN on a second thread beside the loop (same map; slower on "
+                        "2 cores, for machines with more)");
   mission_cmd
       ->add_option("--segment-growth", mission.semantic.min_growth,
                    "A column is segmented again once its points grew by this share")
