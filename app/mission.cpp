@@ -327,13 +327,15 @@ MissionResult run_mission(const MissionOptions& options) {
   std::optional<TopologyBuild> topology;
   std::optional<TraversabilityMap> truth_map;
   nlohmann::json navigation;
+  // The semantic map's class per voxel once the drive is over (the maps no longer change):
+  // the topology's input and the pictures'.
+  std::vector<std::uint8_t> classes;
   if (navigate && result.stop_reason == StopReason::route_completed) {
     {
       const auto t0 = std::chrono::steady_clock::now();
       const int blocks = semantic->finish();
       timing.add("segmentation", ms_since(t0), blocks);
     }
-    std::vector<std::uint8_t> classes;
     {
       const ModuleTiming::Scope timed(timing, "topology");
       classes = semantic->voxel_classes(mapper->grid());
@@ -498,7 +500,7 @@ MissionResult run_mission(const MissionOptions& options) {
         write_color_png(dir / ("metric_map_3d_" + std::to_string(percent) + ".png"), image);
       }
       if (semantic) {
-        const std::vector<std::uint8_t> classes = semantic->voxel_classes(mapper->grid());
+        if (classes.empty()) classes = semantic->voxel_classes(mapper->grid());
         Mesh scene = voxel_map_mesh(mapper->grid(), &classes);
         write_color_png(dir / "semantic_map_3d.png",
                         render_picture(scene, arena.size_m, PictureView::oblique));

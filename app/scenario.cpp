@@ -37,14 +37,15 @@ int frames_between(FieldReader& rates, const std::string& key, int camera_hz, in
   return int(std::lround(every));
 }
 
-void check_inside(const Arena& arena, const Eigen::Vector2d& p_m, FieldReader& reader,
-                  const std::string& key) {
-  if (p_m.x() < 0 || p_m.y() < 0 || p_m.x() > arena.size_m.x() || p_m.y() > arena.size_m.y()) {
-    std::ostringstream expected;
-    expected << "expected a point on the arena's floor ([0, " << arena.size_m.x() << "] x [0, "
-             << arena.size_m.y() << "] m), got [" << p_m.x() << ", " << p_m.y() << "]";
-    reader.fail(key, expected.str());
+// The error text for a point off the arena's floor, or empty if it is on it.
+std::string off_floor(const Arena& arena, const Eigen::Vector2d& p_m) {
+  if (p_m.x() >= 0 && p_m.y() >= 0 && p_m.x() <= arena.size_m.x() && p_m.y() <= arena.size_m.y()) {
+    return "";
   }
+  std::ostringstream expected;
+  expected << "expected a point on the arena's floor ([0, " << arena.size_m.x() << "] x [0, "
+           << arena.size_m.y() << "] m), got [" << p_m.x() << ", " << p_m.y() << "]";
+  return expected.str();
 }
 
 Expectation parse_expectation(const YAML::Node& node, const std::string& source,
@@ -198,16 +199,17 @@ Scenario load_scenario(const std::filesystem::path& path) {
     for (size_t i = 0; i < route.size(); ++i) {
       const std::string field = "route[" + std::to_string(i) + "]";
       const Eigen::Vector2d p = read_numbers(route[i], source, field, 2);
-      if (p.x() < 0 || p.y() < 0 || p.x() > arena.size_m.x() || p.y() > arena.size_m.y()) {
-        throw ConfigError(
-            config_error_text(source, route[i], field, "expected a point on the arena's floor"));
+      if (const std::string error = off_floor(arena, p); !error.empty()) {
+        throw ConfigError(config_error_text(source, route[i], field, error));
       }
       arena.route_m.push_back(p);
     }
   }
   if (top.has("goal")) {
     arena.goal_m = top.vec2("goal");
-    check_inside(arena, arena.goal_m, top, "goal");
+    if (const std::string error = off_floor(arena, arena.goal_m); !error.empty()) {
+      top.fail("goal", error);
+    }
   }
 
   if (top.has("sensing")) {
