@@ -13,6 +13,8 @@ string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_R
 
 option(RESCUE_WERROR "Treat warnings as errors (on under CI)" OFF)
 option(RESCUE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+# clang only (scripts/fuzz): the fuzz targets with libFuzzer, everything with the sanitizers.
+option(RESCUE_FUZZ "Build the fuzz targets with libFuzzer (clang)" OFF)
 
 add_library(rescue_warnings INTERFACE)
 target_compile_options(rescue_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -22,6 +24,10 @@ if(RESCUE_WERROR)
 endif()
 if(RESCUE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(RESCUE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -15,6 +15,7 @@
 #include "app/seg_commands.hpp"
 #include "app/seg_dataset_cmd.hpp"
 #include "app/topology_cmd.hpp"
+#include "engine/interrupt.hpp"
 #include "engine/log.hpp"
 #include "engine/yaml_fields.hpp"
 #include "mapping/occupancy_grid.hpp"
@@ -33,6 +34,11 @@ namespace {
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailed = 1;
 constexpr int kExitIncomplete = 3;
+constexpr int kExitGoldenDiffers = 4;
+// Stopped by SIGINT or SIGTERM: 128 + the signal, as a shell reports a process it killed.
+int interrupted_exit() {
+  return 128 + rescue::interrupt_signal();
+}
 
 // The topological map's settings, for `mission` and `topology` alike.
 void add_graph_options(CLI::App& cmd, rescue::TopologyOptions& topology) {
@@ -340,6 +346,11 @@ int main(int argc, char** argv) {
   CLI::App* check_cmd = app.add_subcommand("check", "Validate an arena file and summarise it");
   check_cmd->add_option("arena", check_path, "Arena file")->required();
 
+  std::filesystem::path grid_info_path;
+  CLI::App* grid_info_cmd =
+      app.add_subcommand("grid-info", "Load a grid file (metric_map.grid) and summarise it");
+  grid_info_cmd->add_option("grid", grid_info_path, "Grid file (rescue-grid)")->required();
+
   std::vector<std::filesystem::path> scenario_paths;
   std::filesystem::path scenario_out = "out/scenarios";
   bool scenario_check_only = false;
@@ -350,6 +361,22 @@ int main(int argc, char** argv) {
   scenario_cmd->add_option("--out", scenario_out, "Output folder (one sub-folder per scenario)")
       ->capture_default_str();
   scenario_cmd->add_flag("--check", scenario_check_only, "Only load and check the files");
+  std::filesystem::path golden_path;
+  bool golden_update = false;
+  double scenario_max_sim_s = 0.0;
+  scenario_cmd->add_option(
+      "--golden", golden_path,
+      "Compare each run's determinism hashes with this file (rescue-golden/1)");
+  scenario_cmd->add_flag("--update-golden", golden_update,
+                         "Write each run's hashes into the --golden file instead of comparing");
+  scenario_cmd
+      ->add_option("--max-sim-time", scenario_max_sim_s,
+                   "Stop every scenario after this many simulated seconds")
+      ->check(CLI::PositiveNumber);
+  bool golden_only = false;
+  scenario_cmd->add_flag("--hashes-only", golden_only,
+                         "Exit status by the --golden comparison alone (for capped runs, whose "
+                         "expectations do not apply)");
 
   TopologyCommandOptions topo_cmd_options;
   std::vector<double> topo_goal;
@@ -375,17 +402,21 @@ int main(int argc, char** argv) {
       mission.semantic.threads = mission.victims.threads = torch_threads;
       mission.navigate_from_start = !from_route_end;
       mission.map.memory_budget_bytes = static_cast<size_t>(map_memory_mb * 1024.0 * 1024.0);
+      install_interrupt_handlers();
       const MissionResult result = run_mission(mission);
       std::cout << mission_summary(result.report);
       if (!result.report_path.empty())
         std::cout << "  report: " << result.report_path.string() << "\n";
+      if (result.interrupted) return interrupted_exit();
       const bool complete = result.stop_reason == StopReason::route_completed &&
                             (!result.navigated || result.goal_reached);
       return complete ? 0 : kExitIncomplete;
     }
     if (*frames_cmd) {
+      install_interrupt_handlers();
       const int written = dump_frames(frames);
       std::cout << "wrote " << written << " frames to " << frames.out_dir.string() << "\n";
+      if (interrupt_requested()) return interrupted_exit();
       return 0;
     }
     if (*bench_cmd) {
@@ -481,7 +512,16 @@ int main(int argc, char** argv) {
     if (*scenario_cmd) {
       // Every file is checked before anything runs: a typo costs no mission.
       std::vector<Scenario> scenarios;
-      for (const auto& path : scenario_paths) scenarios.push_back(load_scenario(path));
+      for (const auto& path : scenario_paths) {
+        scenarios.push_back(load_scenario(path));
+        if (scenario_max_sim_s > 0) scenarios.back().mission.max_sim_time_s = scenario_max_sim_s;
+      }
+      if ((golden_update || golden_only) && golden_path.empty()) {
+        throw ConfigError(std::string(golden_update ? "--update-golden" : "--hashes-only") +
+                          ": expected --golden FILE");
+      }
+      nlohmann::json golden;
+      if (!golden_path.empty()) golden = load_golden(golden_path, golden_update);
       if (scenario_check_only) {
         for (const Scenario& sc : scenarios) {
           std::cout << sc.file.string() << ": scenario " << sc.name << ", "
@@ -489,19 +529,47 @@ int main(int argc, char** argv) {
         }
         return 0;
       }
-      int met = 0;
+      install_interrupt_handlers();
+      int met = 0, golden_differs = 0;
       bool problem = false;
       for (const Scenario& sc : scenarios) {
         const ScenarioResult result = run_scenario(sc, scenario_out);
         std::cout << mission_summary(result.mission.report) << scenario_summary(sc, result);
         if (!result.mission.report_path.empty())
           std::cout << "  report: " << result.mission.report_path.string() << "\n";
+        if (result.mission.interrupted) return interrupted_exit();
         met += result.all_met() ? 1 : 0;
         problem = problem || result.any_problem();
+        if (golden_path.empty()) continue;
+        const std::string key = golden_key(sc);
+        const nlohmann::json& hashes = result.mission.report["determinism"];
+        if (golden_update) {
+          update_golden(golden_path, golden, key, hashes);
+          std::cout << "  golden: " << key << " written to " << golden_path.string() << "\n";
+          continue;
+        }
+        const std::vector<std::string> differences = golden_differences(golden, key, hashes);
+        std::cout << "  golden " << key << ": " << (differences.empty() ? "same hashes" : "DIFFERS")
+                  << "\n";
+        for (const std::string& d : differences) std::cout << "    " << d << "\n";
+        golden_differs += differences.empty() ? 0 : 1;
       }
       std::cout << met << " of " << scenarios.size() << " scenarios met their expectations\n";
+      if (golden_differs > 0) return kExitGoldenDiffers;
+      if (golden_only) return 0;
       if (problem) return kExitBadInput;  // an expectation named a field the report lacks
       return met == int(scenarios.size()) ? 0 : kExitIncomplete;
+    }
+    if (*grid_info_cmd) {
+      const OccupancyGrid grid = OccupancyGrid::load(grid_info_path);
+      const GridSpec& spec = grid.spec();
+      const VoxelCounts c = grid.counts();
+      std::cout << grid_info_path.string() << ": " << spec.dims.x() << " x " << spec.dims.y()
+                << " x " << spec.dims.z() << " voxels of " << spec.resolution_m << " m from ("
+                << spec.origin_m.x() << ", " << spec.origin_m.y() << ", " << spec.origin_m.z()
+                << "), " << grid.frames_inserted() << " frames: " << c.occupied << " occupied, "
+                << c.free << " free, " << c.unknown << " unknown\n";
+      return 0;
     }
     if (*check_cmd) {
       const Arena arena = load_arena_file(check_path);

@@ -15,6 +15,8 @@
 #include "app/progress_line.hpp"
 #include "app/truth_map.hpp"
 #include "engine/atomic_file.hpp"
+#include "engine/hash.hpp"
+#include "engine/interrupt.hpp"
 #include "perception/instance_boxes.hpp"
 #include "world/arena_file.hpp"
 
@@ -147,6 +149,78 @@ nlohmann::json timing_report(const ModuleTiming& timing, double wall_s) {
   return t;
 }
 
+namespace {
+
+// The report's `determinism` section: FNV-1a hashes of what a run produced (README
+// "Determinism"); the same scenario and seed give the same hashes.
+nlohmann::json determinism_hashes(std::uint64_t pose_hash, const MetricMapper* mapper,
+                                  SemanticMapper* semantic, std::vector<std::uint8_t>& classes,
+                                  const Topology* topology, const VictimMapper* victims) {
+  nlohmann::json j = {{"poses", hex(pose_hash)}};
+  std::uint64_t all = fnv1a(kFnvOffset, &pose_hash, sizeof pose_hash);
+  const auto add = [&](const char* part, std::uint64_t h) {
+    j[part] = hex(h);
+    all = fnv1a(all, &h, sizeof h);
+  };
+  if (mapper) {
+    const OccupancyGrid& grid = mapper->grid();
+    std::uint64_t h = kFnvOffset;
+    for (size_t i = 0; i < grid.spec().voxel_count(); ++i) {
+      if (grid.state(i) == VoxelState::occupied) h = fnv1a(h, &i, sizeof i);
+    }
+    add("occupied_voxels", h);
+    if (semantic) {
+      if (classes.empty()) classes = semantic->voxel_classes(grid);
+      add("voxel_labels", fnv1a(kFnvOffset, classes.data(), classes.size()));
+    }
+  }
+  if (topology) {
+    std::uint64_t h = kFnvOffset;
+    for (const TopoNode& n : topology->nodes) {
+      h = fnv1a(h, n.position_m.data(), 3 * sizeof(double));
+      h = fnv1a(h, &n.seg_class, sizeof n.seg_class);
+    }
+    for (const TopoEdge& e : topology->edges) {
+      const int ends[2] = {e.a, e.b};
+      h = fnv1a(h, ends, sizeof ends);
+    }
+    add("graph", h);
+  }
+  if (victims) {
+    std::uint64_t h = kFnvOffset;
+    for (const Eigen::Vector3d& p : victims->found_positions())
+      h = fnv1a(h, p.data(), 3 * sizeof(double));
+    add("victims", h);
+  }
+  j["all"] = hex(all);
+  return j;
+}
+
+// The report's `faults` section: what was injected and what it did.
+nlohmann::json fault_report(const FaultOptions& f, const FaultRecord& done, std::int64_t frames) {
+  nlohmann::json j = nlohmann::json::object();
+  if (f.dropped_frames > 0) {
+    j["dropped_frames"] = {{"share", f.dropped_frames},
+                           {"frames_dropped", done.frames_dropped},
+                           {"of_frames", frames}};
+  }
+  if (f.stuck_wheel >= 0) {
+    j["stuck_wheel"] = {{"wheel", wheel_name(f.stuck_wheel)},
+                        {"from_s", f.stuck_from_s},
+                        {"for_s", f.stuck_for_s},
+                        {"stuck_s", done.stuck_wheel_s}};
+  }
+  if (f.glimpse_victim >= 0) {
+    j["victim_glimpse"] = {{"victim", f.glimpse_victim},
+                           {"frames", f.glimpse_frames},
+                           {"frames_seen", done.glimpse_frames_seen},
+                           {"hidden_at_s", done.glimpse_hidden_at_s}};
+  }
+  return j;
+}
+
+}  // namespace
+
 MissionResult run_mission(const MissionOptions& options) {
   const Arena arena = options.arena ? *options.arena : load_arena_file(options.arena_path);
   RobotParams robot = options.robot ? *options.robot : load_robot_params(options.robot_path);
@@ -154,6 +228,8 @@ MissionResult run_mission(const MissionOptions& options) {
   SimulationOptions sim_options;
   sim_options.seed = options.seed;
   sim_options.steer_by_ground_truth = options.steer_by_ground_truth;
+  sim_options.faults = options.faults;
+  sim_options.faults.glimpse_every_n_frames = std::max(1, options.victims.every_n_frames);
 
   const auto wall_start = std::chrono::steady_clock::now();
   Simulation sim(arena, robot, sim_options);
@@ -321,6 +397,7 @@ MissionResult run_mission(const MissionOptions& options) {
       options.max_sim_time_s > 0 ? options.max_sim_time_s : sim.route_time_budget_s();
   MissionResult result;
   result.stop_reason = sim.run(budget_s);
+  result.interrupted = result.stop_reason == StopReason::interrupted;
   const double mapping_sim_s = sim.loop().sim_time_s();
 
   // Planning and navigation to the goal over the maps the drive built.
@@ -382,6 +459,7 @@ MissionResult run_mission(const MissionOptions& options) {
         3.0 * std::max(shortest_m, (arena.goal_m - Eigen::Vector2d(start.x_m, start.y_m)).norm()) /
             robot.controller.speed_mps;
     const StopReason nav_stop = sim.run(nav_budget_s);
+    if (nav_stop == StopReason::interrupted) result.interrupted = true;
     const double driven_m = sim.distance_m() - distance_before;
     const Pose2 end = sim.robot().pose2();
     navigation = navigator.report();
@@ -429,7 +507,11 @@ MissionResult run_mission(const MissionOptions& options) {
       {"final_pose", {{"x_m", odom.x_m}, {"y_m", odom.y_m}, {"yaw_deg", rad_to_deg(odom.yaw_rad)}}},
       {"position_error_m", std::hypot(odom.x_m - truth.x_m, odom.y_m - truth.y_m)},
       {"yaw_error_deg", rad_to_deg(std::abs(wrap_angle_rad(odom.yaw_rad - truth.yaw_rad)))},
-      {"distance_m", sim.odometry().distance_m()}};
+      {"distance_m", sim.odometry().distance_m()},
+      {"longest_wheel_stall_s", sim.faults().longest_stall_s},
+      {"stalled_wheel", sim.faults().stalled_wheel >= 0
+                            ? nlohmann::json(wheel_name(sim.faults().stalled_wheel))
+                            : nlohmann::json()}};
   // Each module's rate during the mapping drive (the camera's rate over its frame stride).
   const double camera_hz = robot.camera.rate_hz;
   const auto module_hz = [&](int every_n_frames) {
@@ -467,6 +549,16 @@ MissionResult run_mission(const MissionOptions& options) {
       r["navigation"] = navigation;
     }
   }
+  r["determinism"] = determinism_hashes(sim.pose_hash(), mapper.get(), semantic.get(), classes,
+                                        topology ? &topology->topology : nullptr, victims.get());
+  if (options.faults.any()) r["faults"] = fault_report(options.faults, sim.faults(), sim.frames());
+  r["interrupted"] = result.interrupted;
+  if (result.interrupted) {
+    r["interrupt"] = {{"signal", std::string(interrupt_signal_name())},
+                      {"phase", mapping_phase ? "mapping" : "navigation"},
+                      {"sim_time_s", sim_s},
+                      {"pictures_skipped", pictures}};
+  }
   r["pose_hash"] = hex(sim.pose_hash());
   if (sim.renderer()) r["renderer"] = sim.renderer()->gl_description();
 
@@ -490,7 +582,7 @@ MissionResult run_mission(const MissionOptions& options) {
     }
   }
   {
-    if (pictures) {
+    if (pictures && !result.interrupted) {
       const ModuleTiming::Scope timed_pictures(timing, "pictures");
       const std::filesystem::path dir = result.report_path.parent_path() / "pictures";
       std::filesystem::create_directories(dir);
@@ -533,6 +625,7 @@ MissionResult run_mission(const MissionOptions& options) {
   r["wall_time_s"] = wall_s;
   r["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
   r["timing"] = timing_report(timing, wall_s);
+  r["peak_memory_mb"] = double(peak_resident_bytes()) / (1024.0 * 1024.0);
   if (options.write_files) write_file_atomic(result.report_path, r.dump(2) + "\n");
   return result;
 }
@@ -563,6 +656,11 @@ const std::vector<std::string>& report_fields() {
                                                   "topology",
                                                   "navigation",
                                                   "pose_hash",
+                                                  "determinism",
+                                                  "faults",
+                                                  "interrupted",
+                                                  "interrupt",
+                                                  "peak_memory_mb",
                                                   "renderer",
                                                   "wall_time_s",
                                                   "real_time_factor",

@@ -26,6 +26,7 @@ struct MissionOptions {
   std::optional<RobotParams> robot;
   std::filesystem::path out_dir = "out";  // the report goes to out_dir/<arena name>/
   std::uint64_t seed = 1;
+  FaultOptions faults;          // injected faults (scenario `faults`)
   double max_sim_time_s = 0.0;  // 0: the route's own time budget
   bool steer_by_ground_truth = false;
   bool write_files = true;
@@ -62,6 +63,9 @@ struct MissionResult {
   StopReason stop_reason = StopReason::running;  // of the mapping drive
   bool navigated = false;                        // the navigation phase ran
   bool goal_reached = false;
+  // SIGINT or SIGTERM stopped it (install_interrupt_handlers): what was finished is written,
+  // the pictures are not, and the report says `interrupted`.
+  bool interrupted = false;
   std::filesystem::path report_path;  // empty if nothing was written
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <regex>
 #include <sstream>
 
@@ -231,6 +232,40 @@ Scenario load_scenario(const std::filesystem::path& path) {
     sensing.finish();
   }
 
+  if (top.has("faults")) {
+    FieldReader faults = top.map("faults");
+    FaultOptions& f = m.faults;
+    f.dropped_frames = faults.non_negative_or("dropped_frames", 0.0);
+    if (f.dropped_frames >= 1.0)
+      faults.fail("dropped_frames", "expected a share below 1 (0.1: 10 %)");
+    if (faults.has("stuck_wheel")) {
+      FieldReader stuck = faults.map("stuck_wheel");
+      const std::string wheel = stuck.string("wheel");
+      for (int i = 0; i < 4; ++i) {
+        if (wheel == wheel_name(i)) f.stuck_wheel = i;
+      }
+      if (f.stuck_wheel < 0) {
+        stuck.fail("wheel", "expected front_left, rear_left, front_right or rear_right");
+      }
+      f.stuck_from_s = stuck.non_negative_or("from_s", 0.0);
+      f.stuck_for_s = stuck.non_negative_or("for_s", 0.0);
+      stuck.finish();
+    }
+    if (faults.has("victim_glimpse")) {
+      FieldReader glimpse = faults.map("victim_glimpse");
+      f.glimpse_victim = glimpse.integer("victim");
+      if (f.glimpse_victim < 0 || size_t(f.glimpse_victim) >= arena.victims.size()) {
+        glimpse.fail("victim", "expected a victim's index, 0 to " +
+                                   std::to_string(int(arena.victims.size()) - 1) +
+                                   " (the arena's victims in file order)");
+      }
+      f.glimpse_frames = glimpse.integer("frames");
+      if (f.glimpse_frames < 1) glimpse.fail("frames", "expected a whole number >= 1");
+      glimpse.finish();
+    }
+    faults.finish();
+  }
+
   if (top.has("rates")) {
     FieldReader rates = top.map("rates");
     const int cam = robot.camera.rate_hz;
@@ -337,6 +372,54 @@ ScenarioResult run_scenario(const Scenario& scenario, const std::filesystem::pat
     write_file_atomic(result.mission.report_path, result.mission.report.dump(2) + "\n");
   }
   return result;
+}
+
+std::string golden_key(const Scenario& scenario) {
+  if (scenario.mission.max_sim_time_s <= 0) return scenario.name;
+  char suffix[32];
+  std::snprintf(suffix, sizeof suffix, "@%gs", scenario.mission.max_sim_time_s);
+  return scenario.name + suffix;
+}
+
+nlohmann::json load_golden(const std::filesystem::path& path, bool missing_ok) {
+  constexpr const char* kGoldenFormat = "rescue-golden/1";
+  if (!std::filesystem::exists(path)) {
+    if (missing_ok) return {{"format", kGoldenFormat}, {"runs", nlohmann::json::object()}};
+    throw ConfigError(path.string() + ": no such golden file (write one with --update-golden)");
+  }
+  std::ifstream in(path);
+  nlohmann::json golden = nlohmann::json::parse(in, nullptr, false);
+  if (golden.is_discarded() || !golden.is_object() || golden.value("format", "") != kGoldenFormat ||
+      !golden.contains("runs") || !golden["runs"].is_object()) {
+    throw ConfigError(path.string() + ": expected a JSON object with format '" + kGoldenFormat +
+                      "' and a 'runs' object");
+  }
+  return golden;
+}
+
+std::vector<std::string> golden_differences(const nlohmann::json& golden, const std::string& key,
+                                            const nlohmann::json& determinism) {
+  const nlohmann::json& runs = golden["runs"];
+  if (!runs.contains(key))
+    return {"no golden hashes for " + key + " (add them with --update-golden)"};
+  std::vector<std::string> differences;
+  const nlohmann::json& expected = runs[key];
+  for (const auto& [part, value] : expected.items()) {
+    const nlohmann::json got = determinism.contains(part) ? determinism[part] : nlohmann::json();
+    if (got != value) {
+      differences.push_back(part + ": expected " + value.dump() + ", got " + got.dump());
+    }
+  }
+  for (const auto& [part, value] : determinism.items()) {
+    if (!expected.contains(part)) differences.push_back(part + ": not in the golden entry");
+  }
+  return differences;
+}
+
+void update_golden(const std::filesystem::path& path, nlohmann::json& golden,
+                   const std::string& key, const nlohmann::json& determinism) {
+  golden["runs"][key] = determinism;
+  write_file_atomic(path, golden.dump(2) + "\n");
 }
 
 std::string scenario_summary(const Scenario& scenario, const ScenarioResult& result) {

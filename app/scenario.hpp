@@ -62,6 +62,21 @@ struct ScenarioResult {
 // the `scenario` section (name, file, expectations with actual values) to report.json.
 ScenarioResult run_scenario(const Scenario& scenario, const std::filesystem::path& out_dir);
 
+// Golden hashes (format rescue-golden/1, README "Determinism"): per scenario run, the
+// report's `determinism` section as a known-good run gave it. The key is the scenario's name,
+// with "@<seconds>s" when its simulated time was capped.
+std::string golden_key(const Scenario& scenario);
+// Reads a golden file (ConfigError naming the file for anything but rescue-golden/1); a
+// missing file reads as empty when `missing_ok`.
+nlohmann::json load_golden(const std::filesystem::path& path, bool missing_ok);
+// The parts of `determinism` that differ from the golden entry `key`, each as
+// "part: expected X, got Y"; one line saying so when the file has no such entry.
+std::vector<std::string> golden_differences(const nlohmann::json& golden, const std::string& key,
+                                            const nlohmann::json& determinism);
+// Sets the entry `key` and writes the file atomically.
+void update_golden(const std::filesystem::path& path, nlohmann::json& golden,
+                   const std::string& key, const nlohmann::json& determinism);
+
 // Lines for the terminal: each expectation, met or not, with the actual value.
 std::string scenario_summary(const Scenario& scenario, const ScenarioResult& result);
 

@@ -3,6 +3,7 @@
 // P3-AT with its odometry, camera and route follower, all driven by the fixed-rate loop. The
 // app, the tests and the benchmarks build runs through this one class.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -22,8 +23,40 @@
 
 namespace rescue {
 
+// Faults injected into a run (scenario `faults`, README "Fault injection"). Each draws from
+// its own random stream of the seed, so a fault does not change the other streams.
+struct FaultOptions {
+  // Share of camera frames lost before any module reads them (a flaky USB link).
+  double dropped_frames = 0.0;
+  // A jammed wheel (0 front-left, 1 rear-left, 2 front-right, 3 rear-right; -1 none) from
+  // from_s of simulated time for for_s seconds (0: to the end of the run).
+  int stuck_wheel = -1;
+  double stuck_from_s = 0.0;
+  double stuck_for_s = 0.0;
+  // A victim (index in the arena's victims; -1 none) the camera sees in `glimpse_frames`
+  // frames before it is out of sight for good (carried away, or buried by debris). Counted
+  // are frames whose index is a multiple of glimpse_every_n_frames (the mission sets it to
+  // the victim detector's stride) with the figure on >= 200 pixels of the label image, so
+  // that a video or window, which render more frames, does not change when it vanishes.
+  int glimpse_victim = -1;
+  int glimpse_frames = 0;
+  int glimpse_every_n_frames = 1;
+  bool any() const { return dropped_frames > 0 || stuck_wheel >= 0 || glimpse_victim >= 0; }
+};
+
+// What the faults did in a run (the report's `faults` section).
+struct FaultRecord {
+  std::int64_t frames_dropped = 0;
+  int stalled_wheel = -1;           // the wheel that stopped the run (wheel_stalled)
+  double longest_stall_s = 0.0;     // longest time any wheel lagged its motor (any run)
+  double stuck_wheel_s = 0.0;       // simulated time with the wheel jammed
+  int glimpse_frames_seen = 0;      // frames with the victim in view before it vanished
+  double glimpse_hidden_at_s = -1;  // when it vanished (-1: never)
+};
+
 struct SimulationOptions {
   std::uint64_t seed = 1;
+  FaultOptions faults;
   bool camera_enabled = true;
   RenderMode camera_mode = RenderMode::color_depth_label;
   // Which pose the route follower steers by: wheel odometry (as the real robot) or the truth.
@@ -43,6 +76,10 @@ enum class StopReason {
   no_route,
   requested,    // request_stop() was called
   driver_done,  // the driver set with set_driver() said it is done
+  interrupted,  // SIGINT or SIGTERM (engine/interrupt.hpp)
+  // A wheel turned at under a fifth of its motor's rate for a second while driven at over
+  // 1 rad/s: jammed, or the robot pushing against something. The firmware's stall stop.
+  wheel_stalled,
 };
 std::string_view stop_reason_name(StopReason reason);
 
@@ -88,6 +125,7 @@ class Simulation {
   ModuleTiming& timing() { return timing_; }
   const ModuleTiming& timing() const { return timing_; }
   double distance_m() const { return distance_m_; }
+  const FaultRecord& faults() const { return faults_; }
   // FNV-1a hash of the true chassis pose at every controller tick so far.
   std::uint64_t pose_hash() const { return pose_hash_; }
   // Overrides the route follower (tests drive fixed commands with it); nullopt restores it.
@@ -108,6 +146,7 @@ class Simulation {
   void capture(std::int64_t tick);
   void physics_tick(std::int64_t tick);
   StopReason check_stop() const;
+  void count_glimpse(const CameraFrame& frame);
 
   ArenaModel model_;
   RobotParams params_;
@@ -122,6 +161,10 @@ class Simulation {
   std::function<void(const CameraFrame&)> on_frame_;
   std::function<FrameNeed(std::int64_t)> frame_need_;
   std::int64_t frames_full_ = 0, frames_depth_ = 0;
+  Rng fault_rng_;
+  FaultRecord faults_;
+  int glimpse_mesh_ = -1;            // the glimpsed victim's own mesh in the renderer
+  std::array<double, 4> stall_s_{};  // how long each wheel has lagged its motor
   ModuleTiming timing_;
   std::optional<Twist> override_;
   std::function<Twist(const Pose2&, double)> drive_;

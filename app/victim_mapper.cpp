@@ -96,6 +96,30 @@ nlohmann::json VictimMapper::report(const ArenaModel& model) const {
                                  [&](const VictimMatch& m) { return m.truth == int(t); });
     if (!hit) missed.push_back(model.victims[t].victim_index);
   }
+  // Tracks seen too few times to be reported (a victim glimpsed in one or two frames, or a
+  // false detection), away from every reported victim: candidates for a second look.
+  nlohmann::json unconfirmed = nlohmann::json::array();
+  const auto horizontal = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return (a - b).head<2>().norm();
+  };
+  for (const TrackedVictim& t : tracker_.tracks()) {
+    if (int(t.frames.size()) >= options_.tracker.min_observations) continue;
+    if (std::any_of(victims.begin(), victims.end(), [&](const TrackedVictim& v) {
+          return horizontal(v.position_m, t.position_m) < options_.tracker.merge_radius_m;
+        })) {
+      continue;
+    }
+    nlohmann::json entry = {{"position_m", {t.position_m.x(), t.position_m.y(), t.position_m.z()}},
+                            {"frames", t.frames.size()},
+                            {"confidence", t.best_score},
+                            {"true_victim", nullptr}};
+    for (size_t k = 0; k < truth.size(); ++k) {
+      if (horizontal(truth[k], t.position_m) < options_.match_radius_m) {
+        entry["true_victim"] = model.victims[k].victim_index;
+      }
+    }
+    unconfirmed.push_back(entry);
+  }
   const DetectorConfig& c = detector_.config();
   return {{"true_count", score.true_count},
           {"found", score.found},
@@ -105,6 +129,8 @@ nlohmann::json VictimMapper::report(const ArenaModel& model) const {
           {"max_error_m", score.max_error_m},
           {"all_found", score.found == score.true_count},
           {"list", list},
+          {"unconfirmed", unconfirmed},
+          {"min_observations", options_.tracker.min_observations},
           {"detector",
            {{"network", c.name},
             {"input", {c.input_width, c.input_height}},

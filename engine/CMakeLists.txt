@@ -3,6 +3,7 @@
 add_library(rescue_engine
   atomic_file.cpp
   fixed_rate_loop.cpp
+  interrupt.cpp
   labels.cpp
   log.cpp
   mesh.cpp

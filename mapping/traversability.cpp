@@ -362,7 +362,9 @@ std::vector<size_t> TraversabilityMap::path_between(const std::vector<size_t>& s
     if (s < dist.size() && !blocked_[s] && dist[s] > 0.0) dist[s] = 0.0, queue.push({0.0, s});
   }
   while (!queue.empty()) {
-    const auto [d, i] = queue.top();
+    // Plain copies, not a structured binding: clang 14 (the fuzz build) cannot capture one.
+    const double d = queue.top().first;
+    const size_t i = queue.top().second;
     queue.pop();
     if (d > dist[i]) continue;
     if (target[i]) {

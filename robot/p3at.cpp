@@ -84,9 +84,18 @@ void P3at::step_motors(double dt_s) {
   set_left_radps_ += std::clamp(target_left_radps_ - set_left_radps_, -max_change, max_change);
   set_right_radps_ += std::clamp(target_right_radps_ - set_right_radps_, -max_change, max_change);
   for (int i = 0; i < 4; ++i) {
-    physics_.set_hinge_motor(hinges_[size_t(i)], kLeftSide[i] ? set_left_radps_ : set_right_radps_,
-                             w.max_torque_nm);
+    const double set = kLeftSide[i] ? set_left_radps_ : set_right_radps_;
+    physics_.set_hinge_motor(hinges_[size_t(i)], stuck_[size_t(i)] ? 0.0 : set, w.max_torque_nm);
   }
+}
+
+const char* wheel_name(int wheel) {
+  static const char* const names[4] = {"front_left", "rear_left", "front_right", "rear_right"};
+  return wheel >= 0 && wheel < 4 ? names[wheel] : "none";
+}
+
+double P3at::wheel_set_radps(int wheel) const {
+  return kLeftSide[wheel] ? set_left_radps_ : set_right_radps_;
 }
 
 Transform P3at::T_world_body() const {
@@ -104,8 +113,10 @@ Eigen::Vector3d P3at::velocity_mps() const {
 
 WheelRates P3at::wheel_rates() const {
   WheelRates rates;
+  rates.per_wheel = true;
   for (int i = 0; i < 4; ++i) {
     const double rate = physics_.hinge_rate_rad_s(hinges_[size_t(i)]);
+    rates.wheel_radps[size_t(i)] = rate;
     (kLeftSide[i] ? rates.left_radps : rates.right_radps) += 0.5 * rate;
   }
   return rates;

@@ -14,7 +14,13 @@ namespace rescue {
 struct WheelRates {
   double left_radps = 0.0;
   double right_radps = 0.0;
+  // Each wheel's own rate (front-left, rear-left, front-right, rear-right) when per_wheel.
+  bool per_wheel = false;
+  std::array<double, 4> wheel_radps{};
 };
+
+// "front_left", "rear_left", "front_right", "rear_right" for wheels 0-3.
+const char* wheel_name(int wheel);
 
 class P3at {
  public:
@@ -31,6 +37,12 @@ class P3at {
   // dt_s; call once per physics step, before it.
   void step_motors(double dt_s);
   const Twist& last_command() const { return command_; }
+  // A jammed wheel (0 front-left, 1 rear-left, 2 front-right, 3 rear-right): its motor holds
+  // it at rest with its full torque whatever the command (fault injection).
+  void set_wheel_stuck(int wheel, bool stuck) { stuck_.at(size_t(wheel)) = stuck; }
+  bool wheel_stuck(int wheel) const { return stuck_.at(size_t(wheel)); }
+  // The rate a wheel's motor is driving it at (rad/s), as the firmware knows it.
+  double wheel_set_radps(int wheel) const;
 
   Transform T_world_body() const;  // chassis centre; x forwards, y left, z up
   Pose2 pose2() const;             // true planar pose of the chassis centre
@@ -53,6 +65,7 @@ class P3at {
   // Front-left, rear-left, front-right, rear-right.
   std::array<BodyId, 4> wheels_{};
   std::array<JointId, 4> hinges_{};
+  std::array<bool, 4> stuck_{};
   Twist command_;
   double target_left_radps_ = 0.0, target_right_radps_ = 0.0;
   double set_left_radps_ = 0.0, set_right_radps_ = 0.0;

@@ -25,7 +25,7 @@ set(RESCUE_TESTS
   victim_locator_test
 )
 set(RESCUE_TEST_ENV "")
-if(RESCUE_SANITIZE)
+if(RESCUE_SANITIZE OR RESCUE_FUZZ)
   set(RESCUE_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 foreach(name ${RESCUE_TESTS})
@@ -42,17 +42,36 @@ add_test(NAME cli_test
                  ${PROJECT_SOURCE_DIR}/assets)
 set_tests_properties(cli_test PROPERTIES TIMEOUT 300 ENVIRONMENT "${RESCUE_TEST_ENV}")
 
-# The shipped short scenarios, end to end through `rescue scenario` (about 40 s): the full
-# mission on the small arena with the shipped sensing and with noisy sensing, and their
-# expectations.
-add_test(NAME scenarios_small
+# The shipped small-arena scenarios, end to end through `rescue scenario`, one test each (so
+# that ctest runs them side by side): their expectations, and their determinism hashes against
+# tests/golden/scenarios.json (README "Determinism"). The large and generated arenas' scenarios
+# run too long for the suite: their first 20 simulated seconds are checked against the golden
+# file instead (their full runs: scripts/golden).
+set(RESCUE_GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/scenarios.json)
+foreach(name small_6x4 small_noisy_sensing fault_depth_noise_2x fault_dropped_frames
+             fault_odometry_drift fault_stuck_wheel fault_victim_glimpse)
+  add_test(NAME scenario_${name}
+           COMMAND $<TARGET_FILE:rescue> scenario ${PROJECT_SOURCE_DIR}/assets/scenarios/${name}.yaml
+                   --golden ${RESCUE_GOLDEN} --out ${CMAKE_CURRENT_BINARY_DIR}/scenarios_out)
+  set_tests_properties(scenario_${name} PROPERTIES TIMEOUT 900 ENVIRONMENT "${RESCUE_TEST_ENV}")
+endforeach()
+add_test(NAME scenarios_capped_golden
          COMMAND $<TARGET_FILE:rescue> scenario
-                 ${PROJECT_SOURCE_DIR}/assets/scenarios/small_6x4.yaml
-                 ${PROJECT_SOURCE_DIR}/assets/scenarios/small_noisy_sensing.yaml
-                 --out ${CMAKE_CURRENT_BINARY_DIR}/scenarios_out)
-set_tests_properties(scenarios_small PROPERTIES TIMEOUT 600 ENVIRONMENT "${RESCUE_TEST_ENV}")
+                 ${PROJECT_SOURCE_DIR}/assets/scenarios/large_52x15.yaml
+                 ${PROJECT_SOURCE_DIR}/assets/scenarios/generated_3004.yaml
+                 --max-sim-time 20 --hashes-only --golden ${RESCUE_GOLDEN}
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/scenarios_capped_out)
+set_tests_properties(scenarios_capped_golden PROPERTIES TIMEOUT 900 ENVIRONMENT "${RESCUE_TEST_ENV}")
 
 # The optional window under a virtual X server (xvfb-run, from the package xvfb).
 add_test(NAME window_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/window_test.sh $<TARGET_FILE:rescue>)
 set_tests_properties(window_test PROPERTIES TIMEOUT 300 ENVIRONMENT "${RESCUE_TEST_ENV}")
+
+# SIGINT / SIGTERM midway: exit 128 + signal, finished files complete, the report says so.
+add_test(NAME interrupt_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:rescue>)
+set_tests_properties(interrupt_test PROPERTIES TIMEOUT 300 ENVIRONMENT "${RESCUE_TEST_ENV}")
+
+# Fuzz targets: replayed over their corpus and past crashes (README "Fuzzing").
+add_subdirectory(fuzz)

@@ -104,7 +104,7 @@ ArenaModel compile_arena(const Arena& arena) {
   return model;
 }
 
-Mesh build_arena_mesh(const ArenaModel& model) {
+Mesh build_arena_mesh(const ArenaModel& model, int without_victim) {
   Mesh mesh;
   for (const ArenaSolid& solid : model.solids) {
     const std::int32_t label = pack_label(solid.cls, solid.instance);
@@ -114,9 +114,17 @@ Mesh build_arena_mesh(const ArenaModel& model) {
       add_prism(mesh, solid.bottom_m, solid.top_m, color_of(solid.cls), label);
     }
   }
-  for (const VictimTruth& victim : model.victims) {
+  for (size_t i = 0; i < model.victims.size(); ++i) {
+    const VictimTruth& victim = model.victims[i];
+    if (int(i) == without_victim) continue;
     add_figure_mesh(mesh, victim.figure, pack_label(SemanticClass::victim, victim.instance));
   }
+  return mesh;
+}
+
+Mesh build_victim_mesh(const VictimTruth& victim) {
+  Mesh mesh;
+  add_figure_mesh(mesh, victim.figure, pack_label(SemanticClass::victim, victim.instance));
   return mesh;
 }
 

@@ -43,8 +43,11 @@ struct ArenaModel {
 // then the elements in file order, then the victims.
 ArenaModel compile_arena(const Arena& arena);
 
-// One mesh with every solid and victim, each vertex labelled pack_label(class, instance).
-Mesh build_arena_mesh(const ArenaModel& model);
+// One mesh with every solid and victim, each vertex labelled pack_label(class, instance);
+// `without_victim` (an index in model.victims) leaves that victim out.
+Mesh build_arena_mesh(const ArenaModel& model, int without_victim = -1);
+// One victim's figure alone, labelled as in the arena mesh.
+Mesh build_victim_mesh(const VictimTruth& victim);
 
 // True when a point (world frame, m) lies inside the solid (boundary included).
 bool solid_contains(const ArenaSolid& solid, const Eigen::Vector3d& point_m);

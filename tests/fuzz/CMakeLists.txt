@@ -1,0 +1,26 @@
+# Fuzz targets (README "Fuzzing"): the arena and scenario loaders and the grid and weights
+# readers. With RESCUE_FUZZ=ON (clang) each links libFuzzer (scripts/fuzz runs them); otherwise
+# each gets the replay main, and the test suite runs it over its corpus and over every input
+# that once crashed it (crashes/<target>/, kept as regression tests).
+foreach(target arena scenario grid weights)
+  if(RESCUE_FUZZ)
+    add_executable(fuzz_${target} fuzz_${target}.cpp)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_${target} fuzz_${target}.cpp replay_main.cpp)
+  endif()
+  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${target})
+    list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${target})
+  endif()
+  if(RESCUE_FUZZ)
+    add_test(NAME fuzz_replay_${target} COMMAND fuzz_${target} -runs=0 ${inputs})
+  else()
+    add_test(NAME fuzz_replay_${target} COMMAND fuzz_${target} ${inputs})
+  endif()
+  set_tests_properties(fuzz_replay_${target} PROPERTIES TIMEOUT 600 ENVIRONMENT "${RESCUE_TEST_ENV}")
+endforeach()
+target_link_libraries(fuzz_arena PRIVATE rescue_world rescue_warnings)
+target_link_libraries(fuzz_scenario PRIVATE rescue_app rescue_warnings)
+target_link_libraries(fuzz_grid PRIVATE rescue_mapping rescue_warnings)
+target_link_libraries(fuzz_weights PRIVATE rescue_app rescue_warnings)

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# SIGINT and SIGTERM stop a mission at its next tick: it exits 128 + the signal, the files it
+# had finished are complete (no temporary file is left), and report.json says it was
+# interrupted, when and in which phase.
+set -u
+rescue=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+field() { python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(eval('r' + sys.argv[2]))" "$@"; }
+
+run_and_signal() {  # signal name, expected exit status, seconds before the signal
+  local sig=$1 expected=$2 after=$3 out="$work/$1"
+  "$rescue" mission --out "$out" >"$work/$sig.stdout" 2>"$work/$sig.stderr" &
+  local pid=$!
+  sleep "$after"
+  kill -s "$sig" "$pid"
+  wait "$pid"
+  local status=$?
+  [[ $status -eq $expected ]] || fail "$sig: exit $status, expected $expected ($(tail -3 "$work/$sig.stderr"))"
+  local report="$out/small_6x4/report.json"
+  if [[ ! -f "$report" ]]; then
+    fail "$sig: no report.json"
+    return
+  fi
+  [[ $(field "$report" "['interrupted']") == True ]] || fail "$sig: report not marked interrupted"
+  [[ $(field "$report" "['interrupt']['signal']") == "SIG$sig" ]] || fail "$sig: $(field "$report" "['interrupt']")"
+  [[ $(field "$report" "['stop_reason']") == interrupted ]] || fail "$sig: stop_reason $(field "$report" "['stop_reason']")"
+  # Everything written is whole: no temporary names left, the maps there and readable.
+  local leftovers
+  leftovers=$(find "$out" -name '*.tmp' -o -name '*.part*')
+  [[ -z $leftovers ]] || fail "$sig: temporary files left: $leftovers"
+  for f in metric_map.grid metric_map.bt metric_map_occupied.ply report.json; do
+    [[ -s "$out/small_6x4/$f" ]] || fail "$sig: $f missing or empty"
+  done
+  "$rescue" grid-info "$out/small_6x4/metric_map.grid" >/dev/null 2>&1 ||
+    fail "$sig: metric_map.grid does not load"
+  [[ ! -d "$out/small_6x4/pictures" ]] || fail "$sig: pictures drawn after the interrupt"
+}
+
+run_and_signal INT 130 12
+run_and_signal TERM 143 12
+
+if ((failures > 0)); then
+  echo "$failures failures"
+  exit 1
+fi
+echo "interrupt_test: all checks passed"
