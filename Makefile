@@ -7,7 +7,7 @@ ifeq ($(CI),true)
   CMAKE_FLAGS += -DRESCUE_WERROR=ON
 endif
 
-.PHONY: deps build mission test bench sanitize clean
+.PHONY: deps build mission test bench sanitize fuzz golden clean
 
 deps:
 	./scripts/install-deps
@@ -31,5 +31,14 @@ sanitize: deps
 	cmake --build build-asan -j $(JOBS)
 	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j $(JOBS)
 
+# libFuzzer on the loaders, FUZZ_SECONDS each (README "Fuzzing"); clang.
+FUZZ_SECONDS ?= 600
+fuzz: deps
+	./scripts/fuzz $(FUZZ_SECONDS)
+
+# Every shipped scenario in full against tests/golden/scenarios.json (README "Determinism").
+golden: build
+	./scripts/golden check
+
 clean:
-	rm -rf $(BUILD_DIR) build-asan
+	rm -rf $(BUILD_DIR) build-asan build-fuzz

@@ -171,7 +171,8 @@ void SemanticMapper::voxel_labels(const OccupancyGrid& grid, std::vector<std::ui
   }
   predicted.assign(grid.spec().voxel_count(), kSegIgnore);
   truth.assign(grid.spec().voxel_count(), kSegIgnore);
-  for (const auto& [index, v] : votes) {
+  for (const auto& vote : votes) {
+    const auto& v = vote.second;  // not a structured binding: clang 14 cannot capture one
     auto majority = [&](int offset) {
       int best = -1;
       std::uint32_t most = 0;
@@ -180,8 +181,8 @@ void SemanticMapper::voxel_labels(const OccupancyGrid& grid, std::vector<std::ui
       }
       return best < 0 ? kSegIgnore : std::uint8_t(best);
     };
-    predicted[index] = majority(0);
-    truth[index] = majority(kSegClassCount);
+    predicted[vote.first] = majority(0);
+    truth[vote.first] = majority(kSegClassCount);
   }
 }
 

@@ -58,7 +58,7 @@ Simulation::Simulation(const Arena& arena, const RobotParams& robot,
   physics_ = std::make_unique<PhysicsWorld>(physics);
   Material ground;
   ground.friction = 1.0;
-  add_arena_bodies(model_, *physics_, ground);
+  victim_bodies_ = add_arena_bodies(model_, *physics_, ground);
 
   const Pose2 start{arena.robot.at_m.x(), arena.robot.at_m.y(),
                     deg_to_rad(arena.robot.heading_deg)};
@@ -170,6 +170,7 @@ void Simulation::count_glimpse(const CameraFrame& frame) {
     Transform away = Transform::Identity();
     away.translation() = Eigen::Vector3d(0, 0, -1000);
     renderer_->set_mesh_pose(glimpse_mesh_, away);
+    physics_->remove_body(victim_bodies_[size_t(options_.faults.glimpse_victim)]);
     faults_.glimpse_hidden_at_s = frame.time_s;
   }
 }

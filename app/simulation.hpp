@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/fixed_rate_loop.hpp"
 #include "engine/module_timing.hpp"
@@ -34,7 +35,8 @@ struct FaultOptions {
   double stuck_from_s = 0.0;
   double stuck_for_s = 0.0;
   // A victim (index in the arena's victims; -1 none) the camera sees in `glimpse_frames`
-  // frames before it is out of sight for good (carried away, or buried by debris). Counted
+  // frames before it is gone for good (carried away by others: out of the renderer and the
+  // physics world, so the map and the robot find free floor where it was). Counted
   // are frames whose index is a multiple of glimpse_every_n_frames (the mission sets it to
   // the victim detector's stride) with the figure on >= 200 pixels of the label image, so
   // that a video or window, which render more frames, does not change when it vanishes.
@@ -163,8 +165,9 @@ class Simulation {
   std::int64_t frames_full_ = 0, frames_depth_ = 0;
   Rng fault_rng_;
   FaultRecord faults_;
-  int glimpse_mesh_ = -1;            // the glimpsed victim's own mesh in the renderer
-  std::array<double, 4> stall_s_{};  // how long each wheel has lagged its motor
+  int glimpse_mesh_ = -1;              // the glimpsed victim's own mesh in the renderer
+  std::vector<BodyId> victim_bodies_;  // one per victim (add_arena_bodies)
+  std::array<double, 4> stall_s_{};    // how long each wheel has lagged its motor
   ModuleTiming timing_;
   std::optional<Twist> override_;
   std::function<Twist(const Pose2&, double)> drive_;

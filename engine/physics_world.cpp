@@ -84,7 +84,14 @@ PhysicsWorld::PhysicsWorld(PhysicsSettings settings) : impl_(std::make_unique<Im
 
 PhysicsWorld::~PhysicsWorld() {
   for (auto& hinge : impl_->hinges) impl_->world.removeConstraint(hinge.get());
-  for (auto& body : impl_->bodies) impl_->world.removeRigidBody(body.get());
+  for (auto& body : impl_->bodies) {
+    if (body->isInWorld()) impl_->world.removeRigidBody(body.get());
+  }
+}
+
+void PhysicsWorld::remove_body(BodyId body) {
+  btRigidBody* b = impl_->bodies.at(size_t(body)).get();
+  if (b->isInWorld()) impl_->world.removeRigidBody(b);
 }
 
 BodyId PhysicsWorld::add_static_box(const Transform& T_world_box,

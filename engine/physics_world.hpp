@@ -62,6 +62,9 @@ class PhysicsWorld {
   Eigen::Vector3d body_linear_velocity_mps(BodyId body) const;  // world frame
   Eigen::Vector3d body_angular_velocity_radps(BodyId body) const;
 
+  // Takes a body out of the world for good: nothing collides with it any more.
+  void remove_body(BodyId body);
+
   // Advances the world by exactly one fixed step of 1 / tick_hz seconds.
   void step();
   double dt_s() const;

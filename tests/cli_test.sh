@@ -4,10 +4,7 @@
 set -u
 rescue=$1
 assets=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/script_helpers.sh"
 
 expect_exit() {  # expected_status description command...
   local expected=$1 what=$2
@@ -18,7 +15,7 @@ expect_exit() {  # expected_status description command...
 }
 
 for cmd in mission frames bench check arena-gen dataset train-seg eval-seg bench-seg train-det \
-  eval-det bench-det topology; do
+  eval-det bench-det topology scenario grid-info; do
   expect_exit 0 "$cmd --help" "$rescue" "$cmd" --help
   grep -q -- "--" "$work/stdout" || fail "$cmd --help printed no options"
 done
@@ -98,8 +95,24 @@ for f in color_000000.png depth_000000.png depth_preview_000000.png class_000000
 done
 [[ ! -e "$work/frames/color_000060.png" ]] || fail "--max-frames 2 wrote a third frame"
 
-if ((failures)); then
-  echo "$failures failed"
-  exit 1
-fi
-echo "cli_test: all passed"
+# Fault options and golden files: bad input named, nothing run.
+printf 'format: rescue-scenario/1\narena: %s\nfaults:\n  stuck_wheel: {wheel: middle}\nexpect: [route_completed == true]\n' \
+  "$assets/arenas/small_6x4.yaml" >"$work/fault.yaml"
+expect_exit 2 "a stuck wheel that is no wheel" "$rescue" scenario "$work/fault.yaml" --out "$work/out"
+grep -q "fault.yaml:4: faults.stuck_wheel.wheel: expected front_left, rear_left, front_right or rear_right" \
+  "$work/stderr" || fail "stuck wheel error: $(cat "$work/stderr")"
+printf 'format: rescue-scenario/1\narena: %s\nfaults: {victim_glimpse: {victim: 9, frames: 2}}\nexpect: [route_completed == true]\n' \
+  "$assets/arenas/small_6x4.yaml" >"$work/glimpse.yaml"
+expect_exit 2 "a glimpse of a victim the arena lacks" "$rescue" scenario "$work/glimpse.yaml" --check
+grep -q "victim: expected a victim's index, 0 to 3" "$work/stderr" || fail "glimpse error: $(cat "$work/stderr")"
+printf '{"format": "rescue-golden/1"}' >"$work/golden.json"
+expect_exit 2 "a golden file without runs" "$rescue" scenario "$work/glimpse.yaml" --golden "$work/golden.json"
+expect_exit 2 "--update-golden without --golden" "$rescue" scenario "$work/fault.yaml" --update-golden
+[[ ! -e "$work/out" ]] || fail "a scenario with bad input wrote output"
+
+# Grid files: a truncated one is refused with the reason.
+printf 'RESCUEGRID1\n\001\000' >"$work/short.grid"
+expect_exit 2 "a truncated grid file" "$rescue" grid-info "$work/short.grid"
+grep -q "short.grid: " "$work/stderr" || fail "grid error: $(cat "$work/stderr")"
+
+finish "cli_test"

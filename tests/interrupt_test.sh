@@ -4,11 +4,7 @@
 # interrupted, when and in which phase.
 set -u
 rescue=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-field() { python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(eval('r' + sys.argv[2]))" "$@"; }
+source "$(dirname "${BASH_SOURCE[0]}")/script_helpers.sh"
 
 run_and_signal() {  # signal name, expected exit status, seconds before the signal
   local sig=$1 expected=$2 after=$3 out="$work/$1"
@@ -42,8 +38,4 @@ run_and_signal() {  # signal name, expected exit status, seconds before the sign
 run_and_signal INT 130 12
 run_and_signal TERM 143 12
 
-if ((failures > 0)); then
-  echo "$failures failures"
-  exit 1
-fi
-echo "interrupt_test: all checks passed"
+finish "interrupt test"

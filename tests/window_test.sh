@@ -4,11 +4,7 @@
 # it stops before the mission with the reason, having written nothing.
 set -u
 rescue=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-field() { python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(eval('r' + sys.argv[2]))" "$@"; }
+source "$(dirname "${BASH_SOURCE[0]}")/script_helpers.sh"
 
 # 4 s simulated: the mission stops on its time limit (exit 3, as asked).
 start=$(date +%s.%N)
@@ -43,8 +39,4 @@ status=$?
 grep -q "window: cannot" "$work/stderr" || fail "no display: $(cat "$work/stderr")"
 [[ ! -e "$work/nodisplay" ]] || fail "a mission that could not open its window wrote output"
 
-if ((failures > 0)); then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "window test passed"
+finish "window test"

@@ -145,7 +145,8 @@ bool solid_contains(const ArenaSolid& solid, const Eigen::Vector3d& point_m) {
   return point_m.z() <= s * solid.top_m[1].z();
 }
 
-void add_arena_bodies(const ArenaModel& model, PhysicsWorld& physics, const Material& ground) {
+std::vector<BodyId> add_arena_bodies(const ArenaModel& model, PhysicsWorld& physics,
+                                     const Material& ground) {
   for (const ArenaSolid& solid : model.solids) {
     if (solid.shape == ArenaSolid::Shape::box) {
       physics.add_static_box(solid.T_world_box, solid.half_extents_m, ground);
@@ -157,11 +158,13 @@ void add_arena_bodies(const ArenaModel& model, PhysicsWorld& physics, const Mate
       physics.add_static_convex(points, ground);
     }
   }
+  std::vector<BodyId> victims;
   for (const VictimTruth& victim : model.victims) {
     Transform T = victim.figure.T_world_figure;
     T.translation() = T * victim.figure.box_centre_m;
-    physics.add_static_box(T, victim.figure.box_half_extents_m, ground);
+    victims.push_back(physics.add_static_box(T, victim.figure.box_half_extents_m, ground));
   }
+  return victims;
 }
 
 }  // namespace rescue

@@ -53,6 +53,8 @@ Mesh build_victim_mesh(const VictimTruth& victim);
 bool solid_contains(const ArenaSolid& solid, const Eigen::Vector3d& point_m);
 
 // Adds every solid and victim as a static body.
-void add_arena_bodies(const ArenaModel& model, PhysicsWorld& physics, const Material& ground);
+// Returns the victims' bodies, one per victim in model.victims' order.
+std::vector<BodyId> add_arena_bodies(const ArenaModel& model, PhysicsWorld& physics,
+                                     const Material& ground);
 
 }  // namespace rescue
