@@ -172,8 +172,9 @@ Scenario load_scenario(const std::filesystem::path& path) {
     if (seed < 0) gen.fail("seed", "expected a whole number >= 0");
     g.seed = std::uint64_t(seed);
     const Eigen::Vector2d size = gen.has("size") ? gen.vec2("size") : Eigen::Vector2d(7.2, 6.0);
-    if (!(size.x() >= 3 * kArenaCell && size.y() >= 3 * kArenaCell)) {
-      gen.fail("size", "expected at least 3.6 x 3.6 m (three 1.2 m cells a side)");
+    if (!(size.x() >= 3 * kArenaCell && size.y() >= 3 * kArenaCell &&
+          size.x() <= kArenaGenMaxSide && size.y() <= kArenaGenMaxSide)) {
+      gen.fail("size", "expected 3.6 to 200 m a side (at least three 1.2 m cells)");
     }
     g.width_m = size.x();
     g.height_m = size.y();

@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <string>
 #include <vector>
 
 #include "engine/atomic_file.hpp"
@@ -18,7 +19,62 @@ std::uint64_t file_checksum(const std::filesystem::path& path, std::uint64_t* si
   return fnv1a(kFnvOffset, bytes.data(), bytes.size());
 }
 
+template <typename T>
+T read_le(const std::vector<char>& bytes, size_t at) {
+  T value = 0;
+  for (size_t i = 0; i < sizeof(T); ++i) {
+    value = T(value | T(T(static_cast<unsigned char>(bytes[at + i])) << (8 * i)));
+  }
+  return value;
+}
+
 }  // namespace
+
+void check_weights_archive(const std::filesystem::path& weights) {
+  const std::string w = weights.string();
+  std::ifstream in(weights, std::ios::binary);
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+  const size_t n = bytes.size();
+  // The end-of-central-directory record: 22 bytes and a comment of up to 64 KiB.
+  constexpr std::uint32_t kEnd = 0x06054b50, kCentral = 0x02014b50;
+  size_t end = std::string::npos;
+  if (n >= 22) {
+    const size_t lowest = n - 22 > 65535 ? n - 22 - 65535 : 0;
+    for (size_t i = n - 22 + 1; i-- > lowest;) {
+      if (read_le<std::uint32_t>(bytes, i) == kEnd) {
+        end = i;
+        break;
+      }
+    }
+  }
+  if (end == std::string::npos) throw ModelError(w + ": not a libtorch archive (no zip directory)");
+  const size_t entries = read_le<std::uint16_t>(bytes, end + 10);
+  const size_t dir_size = read_le<std::uint32_t>(bytes, end + 12);
+  size_t at = read_le<std::uint32_t>(bytes, end + 16);
+  if (at > end || dir_size > end - at) {
+    throw ModelError(w + ": not a libtorch archive (its zip directory lies outside the file)");
+  }
+  for (size_t e = 0; e < entries; ++e) {
+    if (at + 46 > end || read_le<std::uint32_t>(bytes, at) != kCentral) {
+      throw ModelError(w + ": not a libtorch archive (zip directory entry " + std::to_string(e) +
+                       " is damaged)");
+    }
+    const std::uint16_t method = read_le<std::uint16_t>(bytes, at + 10);
+    const size_t packed = read_le<std::uint32_t>(bytes, at + 20);
+    const size_t size = read_le<std::uint32_t>(bytes, at + 24);
+    const size_t name_length = read_le<std::uint16_t>(bytes, at + 28);
+    const size_t extra_length = read_le<std::uint16_t>(bytes, at + 30);
+    const size_t comment_length = read_le<std::uint16_t>(bytes, at + 32);
+    const size_t offset = read_le<std::uint32_t>(bytes, at + 42);
+    if (method != 0 || packed != size || offset > n || size > n - offset) {
+      throw ModelError(w + ": not a libtorch archive (zip entry " + std::to_string(e) + " claims " +
+                       std::to_string(size) + " bytes at " + std::to_string(offset) +
+                       " in a file of " + std::to_string(n) + ")");
+    }
+    at += 46 + name_length + extra_length + comment_length;
+  }
+}
 
 std::filesystem::path manifest_path(const std::filesystem::path& weights) {
   return std::filesystem::path(weights.string() + ".json");

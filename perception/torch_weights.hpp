@@ -27,11 +27,17 @@ void load_checked_weights(Module& module, const std::filesystem::path& weights,
     expected.push_back({p.key(), p.value().sizes().vec()});
   for (const auto& b : module->named_buffers())
     expected.push_back({b.key(), b.value().sizes().vec()});
+  check_weights_archive(weights);
   try {
     torch::load(module, w);
   } catch (const c10::Error& e) {
     throw ModelError(w + ": cannot be read as the weights of its manifest's network (" +
                      std::string(e.what_without_backtrace()).substr(0, 200) + ")");
+  } catch (const std::exception& e) {
+    // libtorch's unpickler throws standard exceptions too for a damaged archive (found by
+    // fuzzing: std::out_of_range from a map lookup).
+    throw ModelError(w + ": cannot be read as the weights of its manifest's network (" +
+                     std::string(e.what()).substr(0, 200) + ")");
   }
   size_t i = 0;
   auto check = [&](const std::string& key, const torch::Tensor& t) {

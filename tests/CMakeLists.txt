@@ -48,11 +48,19 @@ set_tests_properties(cli_test PROPERTIES TIMEOUT 300 ENVIRONMENT "${RESCUE_TEST_
 # run too long for the suite: their first 20 simulated seconds are checked against the golden
 # file instead (their full runs: scripts/golden).
 set(RESCUE_GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/scenarios.json)
+# Under the sanitizers (about 6x slower) each small scenario runs its first 40 s instead,
+# against that run's golden hashes: the same check on a prefix, to keep CI's sanitizer suite
+# within its time.
+set(RESCUE_SCENARIO_CAP "")
+if(RESCUE_SANITIZE)
+  set(RESCUE_SCENARIO_CAP --max-sim-time 40 --hashes-only)
+endif()
 foreach(name small_6x4 small_noisy_sensing fault_depth_noise_2x fault_dropped_frames
              fault_odometry_drift fault_stuck_wheel fault_victim_glimpse)
   add_test(NAME scenario_${name}
            COMMAND $<TARGET_FILE:rescue> scenario ${PROJECT_SOURCE_DIR}/assets/scenarios/${name}.yaml
-                   --golden ${RESCUE_GOLDEN} --out ${CMAKE_CURRENT_BINARY_DIR}/scenarios_out)
+                   --golden ${RESCUE_GOLDEN} ${RESCUE_SCENARIO_CAP}
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/scenarios_out)
   set_tests_properties(scenario_${name} PROPERTIES TIMEOUT 900 ENVIRONMENT "${RESCUE_TEST_ENV}")
 endforeach()
 add_test(NAME scenarios_capped_golden

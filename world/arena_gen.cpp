@@ -108,7 +108,8 @@ double heading_of(int d) {
 
 Arena generate_arena(const ArenaGenOptions& options) {
   if (!(options.width_m > 0) || !(options.height_m > 0) || !std::isfinite(options.width_m) ||
-      !std::isfinite(options.height_m) || options.width_m > 200 || options.height_m > 200) {
+      !std::isfinite(options.height_m) || options.width_m > kArenaGenMaxSide ||
+      options.height_m > kArenaGenMaxSide) {
     throw std::invalid_argument("arena-gen: expected a size between 3.6 and 200 m per side");
   }
   const int nx = std::max(3, int(std::floor(options.width_m / kArenaCell + 1e-9)));

@@ -9,6 +9,9 @@
 
 namespace rescue {
 
+// The largest side generate_arena accepts (m).
+inline constexpr double kArenaGenMaxSide = 200.0;
+
 struct ArenaGenOptions {
   std::uint64_t seed = 1;
   // Requested size (m); rounded down to whole 1.2 m cells, at least 3 x 3 cells.
