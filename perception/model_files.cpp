@@ -67,10 +67,15 @@ void check_weights_archive(const std::filesystem::path& weights) {
     const size_t extra_length = read_le<std::uint16_t>(bytes, at + 30);
     const size_t comment_length = read_le<std::uint16_t>(bytes, at + 32);
     const size_t offset = read_le<std::uint32_t>(bytes, at + 42);
-    if (method != 0 || packed != size || offset > n || size > n - offset) {
+    // Stored entries (the tensors) hold their size; deflated ones (libtorch's code/ records)
+    // expand at most 1032-fold.
+    const bool stored = method == 0 && packed == size;
+    const bool deflated = method == 8 && size <= 1032 * packed + 64;
+    if (!(stored || deflated) || offset > n || packed > n - offset) {
       throw ModelError(w + ": not a libtorch archive (zip entry " + std::to_string(e) + " claims " +
-                       std::to_string(size) + " bytes at " + std::to_string(offset) +
-                       " in a file of " + std::to_string(n) + ")");
+                       std::to_string(size) + " bytes (" + std::to_string(packed) +
+                       " packed, method " + std::to_string(method) + ") at " +
+                       std::to_string(offset) + " in a file of " + std::to_string(n) + ")");
     }
     at += 46 + name_length + extra_length + comment_length;
   }

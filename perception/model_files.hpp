@@ -25,8 +25,8 @@ std::filesystem::path manifest_path(const std::filesystem::path& weights);
 // manifest's. Throws ModelError naming the file otherwise.
 nlohmann::json read_manifest(const std::filesystem::path& weights, const std::string& format);
 
-// Checks that `weights` is a zip archive as libtorch writes them (stored entries, no zip64)
-// whose every entry lies inside the file: libtorch's reader allocates the size an entry
+// Checks that `weights` is a zip archive as libtorch writes them (stored or deflated entries,
+// no zip64) whose every entry lies inside the file and claims no more than it can hold: libtorch's reader allocates the size an entry
 // claims before it reads, so a crafted file could ask for gigabytes (found by fuzzing).
 // Throws ModelError naming the file and the entry.
 void check_weights_archive(const std::filesystem::path& weights);
