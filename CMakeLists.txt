@@ -24,6 +24,11 @@ if(RESCUE_WERROR)
 endif()
 if(RESCUE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # GCC's -Wmaybe-uninitialized misfires on instrumented code (libtorch's intrusive_ptr in
+  # dgcnn.cpp under CI's -Werror); the plain build keeps the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(RESCUE_FUZZ)
