@@ -11,6 +11,7 @@ add_library(rescue_engine
   offscreen_renderer.cpp
   physics_world.cpp
   pose.cpp
+  read_file.cpp
   random.cpp
   worker_thread.cpp
   yaml_fields.cpp

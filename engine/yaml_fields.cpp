@@ -1,9 +1,9 @@
 #include "engine/yaml_fields.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <utility>
+
+#include "engine/read_file.hpp"
 
 namespace rescue {
 
@@ -43,12 +43,13 @@ YAML::Node load_yaml_text(const std::string& text, const std::string& source_nam
 }
 
 YAML::Node load_yaml_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path.string() + ": cannot read the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(path.string() + ": cannot read the file");
-  return load_yaml_text(text.str(), path.string());
+  std::string text;
+  try {
+    text = read_file(path);
+  } catch (const std::runtime_error&) {
+    throw ConfigError(path.string() + ": cannot read the file");
+  }
+  return load_yaml_text(text, path.string());
 }
 
 double read_number(const YAML::Node& node, const std::string& source, const std::string& field) {

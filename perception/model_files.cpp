@@ -1,26 +1,33 @@
 #include "perception/model_files.hpp"
 
 #include <fstream>
-#include <iterator>
 #include <string>
-#include <vector>
 
 #include "engine/atomic_file.hpp"
 #include "engine/hash.hpp"
+#include "engine/read_file.hpp"
 
 namespace rescue {
 
 namespace {
 
+// The file's bytes, or ModelError naming it.
+std::string weights_bytes(const std::filesystem::path& path) {
+  try {
+    return read_file(path);
+  } catch (const std::runtime_error& e) {
+    throw ModelError(e.what());
+  }
+}
+
 std::uint64_t file_checksum(const std::filesystem::path& path, std::uint64_t* size) {
-  std::ifstream in(path, std::ios::binary);
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = weights_bytes(path);
   if (size) *size = bytes.size();
   return fnv1a(kFnvOffset, bytes.data(), bytes.size());
 }
 
 template <typename T>
-T read_le(const std::vector<char>& bytes, size_t at) {
+T read_le(const std::string& bytes, size_t at) {
   T value = 0;
   for (size_t i = 0; i < sizeof(T); ++i) {
     value = T(value | T(T(static_cast<unsigned char>(bytes[at + i])) << (8 * i)));
@@ -32,9 +39,7 @@ T read_le(const std::vector<char>& bytes, size_t at) {
 
 void check_weights_archive(const std::filesystem::path& weights) {
   const std::string w = weights.string();
-  std::ifstream in(weights, std::ios::binary);
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
-                                std::istreambuf_iterator<char>());
+  const std::string bytes = weights_bytes(weights);
   const size_t n = bytes.size();
   // The end-of-central-directory record: 22 bytes and a comment of up to 64 KiB.
   constexpr std::uint32_t kEnd = 0x06054b50, kCentral = 0x02014b50;

@@ -12,6 +12,7 @@ set(RESCUE_TESTS
   metric_mapper_test
   occupancy_grid_test
   point_cloud_test
+  read_file_test
   rgbd_camera_test
   robot_params_test
   robot_physics_test
@@ -24,6 +25,14 @@ set(RESCUE_TESTS
   detection_test
   victim_locator_test
 )
+# Under the sanitizers everything runs about 6x slower, and each rescue command pays ASan's and
+# libtorch's start-up: the ceilings are raised there (they catch hangs, not slowness).
+set(RESCUE_TEST_TIMEOUT 600)
+set(RESCUE_CLI_TIMEOUT 300)
+if(RESCUE_SANITIZE)
+  set(RESCUE_TEST_TIMEOUT 1200)
+  set(RESCUE_CLI_TIMEOUT 900)
+endif()
 set(RESCUE_TEST_ENV "")
 if(RESCUE_SANITIZE OR RESCUE_FUZZ)
   set(RESCUE_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
@@ -33,14 +42,15 @@ foreach(name ${RESCUE_TESTS})
   target_link_libraries(${name} PRIVATE rescue_app GTest::gtest_main rescue_warnings)
   target_compile_definitions(${name} PRIVATE RESCUE_TEST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 600 ENVIRONMENT "${RESCUE_TEST_ENV}")
+                       PROPERTIES TIMEOUT ${RESCUE_TEST_TIMEOUT} ENVIRONMENT "${RESCUE_TEST_ENV}")
 endforeach()
 
-# The command line: exit codes and messages for bad input, and that nothing is written.
+# The command line: exit codes and messages for bad input, and that nothing is written (the
+# shell tests below share its time ceiling).
 add_test(NAME cli_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rescue>
                  ${PROJECT_SOURCE_DIR}/assets)
-set_tests_properties(cli_test PROPERTIES TIMEOUT 300 ENVIRONMENT "${RESCUE_TEST_ENV}")
+set_tests_properties(cli_test PROPERTIES TIMEOUT ${RESCUE_CLI_TIMEOUT} ENVIRONMENT "${RESCUE_TEST_ENV}")
 
 # The shipped small-arena scenarios, end to end through `rescue scenario`, one test each (so
 # that ctest runs them side by side): their expectations, and their determinism hashes against
@@ -74,12 +84,12 @@ set_tests_properties(scenarios_capped_golden PROPERTIES TIMEOUT 900 ENVIRONMENT 
 # The optional window under a virtual X server (xvfb-run, from the package xvfb).
 add_test(NAME window_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/window_test.sh $<TARGET_FILE:rescue>)
-set_tests_properties(window_test PROPERTIES TIMEOUT 300 ENVIRONMENT "${RESCUE_TEST_ENV}")
+set_tests_properties(window_test PROPERTIES TIMEOUT ${RESCUE_CLI_TIMEOUT} ENVIRONMENT "${RESCUE_TEST_ENV}")
 
 # SIGINT / SIGTERM midway: exit 128 + signal, finished files complete, the report says so.
 add_test(NAME interrupt_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:rescue>)
-set_tests_properties(interrupt_test PROPERTIES TIMEOUT 300 ENVIRONMENT "${RESCUE_TEST_ENV}")
+set_tests_properties(interrupt_test PROPERTIES TIMEOUT ${RESCUE_CLI_TIMEOUT} ENVIRONMENT "${RESCUE_TEST_ENV}")
 
 # Fuzz targets: replayed over their corpus and past crashes (README "Fuzzing").
 add_subdirectory(fuzz)

@@ -7,29 +7,17 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "app/mission.hpp"
 #include "engine/hash.hpp"
+#include "engine/read_file.hpp"
 #include "perception/dgcnn.hpp"
 #include "perception/model_files.hpp"
 #include "perception/victim_detector.hpp"
 #include "tests/fuzz/fuzz_files.hpp"
-
-namespace {
-
-std::string read_all(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
@@ -38,14 +26,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string name = detector ? "victim_detector.pt" : "dgcnn_slim.pt";
   const std::filesystem::path shipped = rescue::assets_dir() / "models" / name;
   static const std::string shipped_dgcnn =
-      read_all(rescue::assets_dir() / "models" / "dgcnn_slim.pt");
+      rescue::read_file(rescue::assets_dir() / "models" / "dgcnn_slim.pt");
   static const std::string shipped_detector =
-      read_all(rescue::assets_dir() / "models" / "victim_detector.pt");
+      rescue::read_file(rescue::assets_dir() / "models" / "victim_detector.pt");
   const std::string rest(rescue::fuzz::as_text(data + 1, size - 1));
   const std::filesystem::path weights = rescue::fuzz::scratch_dir() / name;
   if (weights_bytes) {
     rescue::fuzz::write_input(name, rest);
-    nlohmann::json manifest = nlohmann::json::parse(read_all(rescue::manifest_path(shipped)));
+    nlohmann::json manifest =
+        nlohmann::json::parse(rescue::read_file(rescue::manifest_path(shipped)));
     manifest.erase("weights_bytes");
     manifest.erase("weights_fnv1a");
     rescue::write_manifest(weights, manifest);  // adds this file's size and checksum
