@@ -3,9 +3,15 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+#endif
 
 namespace rescue {
 
@@ -35,6 +41,25 @@ std::string glfw_error() {
   const char* text = nullptr;
   const int code = glfwGetError(&text);
   return code == GLFW_NO_ERROR ? "unknown error" : (text ? text : "error " + std::to_string(code));
+}
+
+// Sanitizer builds only: LeakSanitizer names a leak's frames only in modules still loaded when
+// the process exits, and GLFW and Mesa unload theirs (the GLX vendor library, swrast, the X
+// extensions) in glfwTerminate, so a leak inside them is reported from "<unknown module>",
+// which no suppression can match. This keeps every module loaded so far loaded for good.
+void keep_loaded_modules_for_leak_reports() {
+#if defined(__SANITIZE_ADDRESS__)
+  std::vector<std::string> names;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void* out) {
+        if (info->dlpi_name && info->dlpi_name[0])
+          static_cast<std::vector<std::string>*>(out)->push_back(info->dlpi_name);
+        return 0;
+      },
+      &names);
+  for (const std::string& name : names)
+    (void)dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+#endif
 }
 
 constexpr GlEnum kColorBufferBit = 0x4000, kRgb = 0x1907, kUnsignedByte = 0x1401,
@@ -73,9 +98,11 @@ MissionWindow::MissionWindow(int width, int height) : impl_(std::make_unique<Imp
   load(gl.draw_pixels, "glDrawPixels");
   load(gl.flush, "glFlush");
   glfwSwapInterval(0);
+  keep_loaded_modules_for_leak_reports();
 }
 
 MissionWindow::~MissionWindow() {
+  keep_loaded_modules_for_leak_reports();
   if (impl_->window) glfwDestroyWindow(impl_->window);
   glfwTerminate();
 }

@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <string>
+#include <string_view>
 
 #include "engine/atomic_file.hpp"
 #include "engine/hash.hpp"
@@ -35,6 +36,77 @@ T read_le(const std::string& bytes, size_t at) {
   return value;
 }
 
+// A pickle record (libtorch's data.pkl, constants.pkl, *.debug_pkl) holds opcodes, some with a
+// length-prefixed argument; libtorch's unpickler reserves the length a string claims before it
+// reads it (found by fuzzing: a claim of 1.7 GB). Walks the opcodes of protocol 2 as pickle
+// defines them and returns what is wrong ("" when every length fits in the record and the
+// record ends with STOP).
+std::string pickle_fault(std::string_view p) {
+  // Protocol 2's opcodes by the argument that follows them.
+  constexpr std::string_view kBare =
+      "(012NQRabd}el]ost)u\x81\x85\x86\x87\x88\x89\x8f\x90\x91\x92\x93\x94";
+  constexpr std::string_view kFixed1 = "Khq\x80", kFixed2 = "M", kFixed4 = "Jjr";
+  constexpr std::string_view kFixed8 = "G\x95";  // BINFLOAT; FRAME (its length is only a hint)
+  constexpr std::string_view kLength1 = "UC\x8c\x8a", kLength4 = "TXB\x8b", kLength8 = "\x8d\x8e";
+  constexpr std::string_view kOneLine = "FILSVPgp", kTwoLines = "ci";
+  size_t at = 0;
+  const auto line = [&]() {  // an argument ended by a newline
+    const size_t end = p.find('\n', at);
+    if (end == std::string_view::npos) return false;
+    at = end + 1;
+    return true;
+  };
+  const auto in = [](std::string_view set, char op) {
+    return set.find(op) != std::string_view::npos;
+  };
+  while (at < p.size()) {
+    const char op = p[at++];
+    if (op == '.') return "";  // STOP
+    size_t fixed = 0, length_bytes = 0;
+    if (in(kBare, op)) {
+      // no argument
+    } else if (in(kFixed1, op)) {
+      fixed = 1;
+    } else if (in(kFixed2, op)) {
+      fixed = 2;
+    } else if (in(kFixed4, op)) {
+      fixed = 4;
+    } else if (in(kFixed8, op)) {
+      fixed = 8;
+    } else if (in(kLength1, op)) {
+      length_bytes = 1;
+    } else if (in(kLength4, op)) {
+      length_bytes = 4;
+    } else if (in(kLength8, op)) {
+      length_bytes = 8;
+    } else if (in(kOneLine, op) || in(kTwoLines, op)) {
+      if (!line() || (in(kTwoLines, op) && !line())) return "an unterminated argument";
+    } else {
+      return "unknown opcode " + std::to_string(static_cast<unsigned char>(op)) + " at byte " +
+             std::to_string(at - 1);
+    }
+    const size_t left = p.size() - at;
+    if (fixed > left || length_bytes > left) return "it ends inside an opcode";
+    at += fixed;
+    if (length_bytes > 0) {
+      std::uint64_t length = 0;
+      for (size_t i = 0; i < length_bytes; ++i)
+        length |= std::uint64_t(static_cast<unsigned char>(p[at + i])) << (8 * i);
+      at += length_bytes;
+      if (length > p.size() - at) {
+        return "an argument at byte " + std::to_string(at) + " claims " + std::to_string(length) +
+               " bytes, " + std::to_string(p.size() - at) + " are left";
+      }
+      at += length;
+    }
+  }
+  return "it ends without STOP";
+}
+
+bool is_pickle_name(std::string_view name) {
+  return name.ends_with(".pkl") || name.ends_with("debug_pkl");
+}
+
 }  // namespace
 
 void check_weights_archive(const std::filesystem::path& weights) {
@@ -42,7 +114,7 @@ void check_weights_archive(const std::filesystem::path& weights) {
   const std::string bytes = weights_bytes(weights);
   const size_t n = bytes.size();
   // The end-of-central-directory record: 22 bytes and a comment of up to 64 KiB.
-  constexpr std::uint32_t kEnd = 0x06054b50, kCentral = 0x02014b50;
+  constexpr std::uint32_t kEnd = 0x06054b50, kCentral = 0x02014b50, kLocal = 0x04034b50;
   size_t end = std::string::npos;
   if (n >= 22) {
     const size_t lowest = n - 22 > 65535 ? n - 22 - 65535 : 0;
@@ -81,6 +153,26 @@ void check_weights_archive(const std::filesystem::path& weights) {
                        std::to_string(size) + " bytes (" + std::to_string(packed) +
                        " packed, method " + std::to_string(method) + ") at " +
                        std::to_string(offset) + " in a file of " + std::to_string(n) + ")");
+    }
+    if (at + 46 + name_length > end) {
+      throw ModelError(w + ": not a libtorch archive (zip entry " + std::to_string(e) +
+                       "'s name runs past its directory)");
+    }
+    const std::string_view name(bytes.data() + at + 46, name_length);
+    if (is_pickle_name(name)) {
+      // libtorch stores its pickles; their data follows the local header's name and extra.
+      const auto refuse = [&](const std::string& why) {
+        throw ModelError(w + ": not a libtorch archive (pickle " + std::string(name) + ": " + why +
+                         ")");
+      };
+      if (!stored) refuse("compressed, libtorch stores its pickles");
+      if (offset + 30 > n || read_le<std::uint32_t>(bytes, offset) != kLocal)
+        refuse("no local header at " + std::to_string(offset));
+      const size_t data = offset + 30 + read_le<std::uint16_t>(bytes, offset + 26) +
+                          read_le<std::uint16_t>(bytes, offset + 28);
+      if (data > n || size > n - data) refuse("its data lies outside the file");
+      const std::string fault = pickle_fault(std::string_view(bytes.data() + data, size));
+      if (!fault.empty()) refuse(fault);
     }
     at += 46 + name_length + extra_length + comment_length;
   }

@@ -26,9 +26,11 @@ std::filesystem::path manifest_path(const std::filesystem::path& weights);
 nlohmann::json read_manifest(const std::filesystem::path& weights, const std::string& format);
 
 // Checks that `weights` is a zip archive as libtorch writes them (stored or deflated entries,
-// no zip64) whose every entry lies inside the file and claims no more than it can hold: libtorch's reader allocates the size an entry
-// claims before it reads, so a crafted file could ask for gigabytes (found by fuzzing).
-// Throws ModelError naming the file and the entry.
+// no zip64, stored pickles) whose every entry lies inside the file and claims no more than it
+// can hold, and whose pickles' strings claim no more than their record holds: libtorch's
+// reader allocates the size an entry or a string claims before it reads, so a crafted file
+// could ask for gigabytes (both found by fuzzing). Throws ModelError naming the file and the
+// entry.
 void check_weights_archive(const std::filesystem::path& weights);
 
 // Adds the weights file's size and checksum to `manifest` and writes it beside them

@@ -4,11 +4,14 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "engine/random.hpp"
 #include "perception/dgcnn.hpp"
+#include "perception/model_files.hpp"
 #include "test_scenes.hpp"
 
 namespace rescue {
@@ -193,6 +196,29 @@ TEST(Dgcnn, BadWeightsFilesAreRefusedWithTheirReason) {
     std::ofstream(dir / "k.pt.json") << m.dump();
   }
   refused(dir / "k.pt", "k: expected");
+  // A pickle string claiming 2 GB (found by fuzzing: libtorch reserved what it claimed). The
+  // first opcode after data.pkl's PROTO becomes BINUNICODE of 0x7fffffff bytes; the manifest
+  // matches the file, so only the archive check stands in the way.
+  {
+    std::ifstream in(o.out, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t name = bytes.find("/data.pkl");  // first in the local header
+    ASSERT_NE(name, std::string::npos);
+    const size_t header = bytes.rfind("PK\x03\x04", name);
+    ASSERT_NE(header, std::string::npos);
+    const auto u16 = [&](size_t at) {
+      return size_t(static_cast<unsigned char>(bytes[at])) |
+             size_t(static_cast<unsigned char>(bytes[at + 1])) << 8;
+    };
+    const size_t data = header + 30 + u16(header + 26) + u16(header + 28);
+    ASSERT_EQ(bytes.substr(data, 1), "\x80");  // PROTO 2
+    bytes.replace(data + 2, 5, "X\xff\xff\xff\x7f");
+    std::ofstream(dir / "p.pt", std::ios::binary) << bytes;
+    std::ifstream manifest_in(dir / "w.pt.json");
+    nlohmann::json m = nlohmann::json::parse(manifest_in);
+    write_manifest(dir / "p.pt", m);  // the crafted file's own size and checksum
+  }
+  refused(dir / "p.pt", "data.pkl: an argument at byte 7 claims 2147483647 bytes");
   std::filesystem::remove_all(dir);
 }
 
