@@ -6,6 +6,7 @@ add_library(rescue_app
   bench.cpp
   det_commands.cpp
   det_dataset_cmd.cpp
+  explorer.cpp
   frame_dump.cpp
   image_files.cpp
   map_bench.cpp

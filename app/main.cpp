@@ -101,6 +101,13 @@ int main(int argc, char** argv) {
       ->add_option("--max-time", mission.max_sim_time_s,
                    "Simulated seconds before giving up (0: from the route's length)")
       ->check(CLI::NonNegativeNumber);
+  mission_cmd->add_flag("--explore", mission.explore,
+                        "Explore frontiers instead of driving the arena's route (an arena "
+                        "without a route always explores)");
+  mission_cmd
+      ->add_option("--explore-budget", mission.exploration.budget_s,
+                   "Simulated seconds the exploration may take (0: 300 s + 2 s per m^2)")
+      ->check(CLI::NonNegativeNumber);
   mission_cmd->add_flag("--steer-by-truth", mission.steer_by_ground_truth,
                         "Steer by the true pose instead of wheel odometry");
   bool no_depth_noise = false;
@@ -408,8 +415,7 @@ int main(int argc, char** argv) {
       if (!result.report_path.empty())
         std::cout << "  report: " << result.report_path.string() << "\n";
       if (result.interrupted) return interrupted_exit();
-      const bool complete = result.stop_reason == StopReason::route_completed &&
-                            (!result.navigated || result.goal_reached);
+      const bool complete = result.mapping_complete && (!result.navigated || result.goal_reached);
       return complete ? 0 : kExitIncomplete;
     }
     if (*frames_cmd) {

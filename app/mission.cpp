@@ -17,6 +17,7 @@
 #include "engine/atomic_file.hpp"
 #include "engine/hash.hpp"
 #include "engine/interrupt.hpp"
+#include "engine/yaml_fields.hpp"
 #include "perception/instance_boxes.hpp"
 #include "world/arena_file.hpp"
 
@@ -225,6 +226,13 @@ MissionResult run_mission(const MissionOptions& options) {
   const Arena arena = options.arena ? *options.arena : load_arena_file(options.arena_path);
   RobotParams robot = options.robot ? *options.robot : load_robot_params(options.robot_path);
   if (!options.depth_noise) robot.camera.noise.enabled = false;
+  const bool explore = options.explore || arena.route_m.empty();
+  if (explore && !(options.metric_map && options.semantic_map)) {
+    throw ConfigError(std::string(arena.route_m.empty() ? "arena " + arena.name + " has no route"
+                                                        : "--explore") +
+                      ": exploration plans on the metric and semantic maps; turn them on (or "
+                      "give the arena a route)");
+  }
   SimulationOptions sim_options;
   sim_options.seed = options.seed;
   sim_options.steer_by_ground_truth = options.steer_by_ground_truth;
@@ -292,6 +300,37 @@ MissionResult run_mission(const MissionOptions& options) {
   std::vector<std::pair<int, ColorImage>> map_steps;  // per cent of the route, picture
   size_t next_step = 1;
   const size_t waypoint_count = sim.follower().waypoint_count();
+  // Exploration: the coverage of the true reachable floor, sampled at each map rebuild (the
+  // yardstick; the explorer never sees it).
+  std::optional<ReachableFloor> reachable;
+  if (mapper && semantic) {
+    const ModuleTiming::Scope timed(timing, "truth_scoring");
+    TraversabilityParams body = options.topology.traversability;
+    body.robot_radius_m = body.body_radius_m;
+    const Pose2 s = sim.robot().pose2();
+    reachable.emplace(sim.model(), cells_of(mapper->grid().spec()), body,
+                      Eigen::Vector2d(s.x_m, s.y_m));
+  }
+  struct Coverage {
+    double share = 0.0, last_sample_s = -1e9;
+    double t90_s = -1, t99_s = -1, d90_m = -1, d99_m = -1;
+    nlohmann::json timeline = nlohmann::json::array();  // [time_s, distance_m, share]
+  } coverage;
+  const auto record_coverage = [&](const TraversabilityMap& map, double t, double d) {
+    coverage.share = reachable->observed_share(map);
+    if (coverage.share >= 0.9 && coverage.t90_s < 0) coverage.t90_s = t, coverage.d90_m = d;
+    if (coverage.share >= 0.99 && coverage.t99_s < 0) coverage.t99_s = t, coverage.d99_m = d;
+    if (t - coverage.last_sample_s >= 10.0) {
+      coverage.timeline.push_back({t, d, coverage.share});
+      coverage.last_sample_s = t;
+    }
+  };
+  // Share of the mapping drive done, for the pictures at its quarters.
+  const auto drive_share = [&] {
+    if (explore) return coverage.share;
+    return waypoint_count ? double(sim.follower().waypoints_reached()) / double(waypoint_count)
+                          : 0.0;
+  };
   const auto every = [](std::int64_t index, int n) { return index % std::max(1, n) == 0; };
   const auto map_due = [&](std::int64_t index) {
     return mapper && every(index, options.map.every_n_frames);
@@ -380,8 +419,7 @@ MissionResult run_mission(const MissionOptions& options) {
       victims->observe(frame, k, T_world_camera);
     }
     if (viewing() && every(frame.index, video_every)) add_view_frame(frame, detected);
-    if (pictures && next_step < 4 &&
-        sim.follower().waypoints_reached() * 4 >= next_step * waypoint_count) {
+      if (pictures && next_step < 4 && drive_share() * 4 >= double(next_step)) {
       const ModuleTiming::Scope timed(timing, "pictures");
       map_steps.emplace_back(int(25 * next_step),
                              render_picture(voxel_map_mesh(mapper->grid(), nullptr), arena.size_m,
@@ -389,16 +427,59 @@ MissionResult run_mission(const MissionOptions& options) {
       ++next_step;
     }
     if (progress.due()) {
-      progress.show(progress_text("mapping", frame.time_s, ms_since(wall_start) / 1000.0,
+      progress.show(progress_text(explore ? "exploring" : "mapping", frame.time_s, ms_since(wall_start) / 1000.0,
                                   mapper.get(), nodes_so_far, victims.get()));
     }
   });
-  const double budget_s =
-      options.max_sim_time_s > 0 ? options.max_sim_time_s : sim.route_time_budget_s();
+  // Exploration drives the mapping phase in the route's place.
+  std::unique_ptr<Explorer> explorer;
+  if (explore) {
+    const Eigen::Vector3d start_ground = ground_point();
+    explorer = std::make_unique<Explorer>(
+        robot.controller, options.exploration, [&](bool final_check) {
+          const ModuleTiming::Scope timed(timing, "exploration");
+          // Before ending for want of frontiers, every point gets its class.
+          if (final_check) {
+            semantic->finish();
+          } else {
+            semantic->wait();
+          }
+          std::vector<std::uint8_t> classes = semantic->voxel_classes(mapper->grid());
+          fill_unclassified(mapper->grid(), classes);
+          TraversabilityParams params = options.topology.traversability;
+          params.level_wheels_on_paths = true;
+          TraversabilityMap map = TraversabilityMap::from_maps(mapper->grid(), classes, params);
+          // What the camera has seen, before what the robot assumes.
+          record_coverage(map, sim.loop().sim_time_s(), sim.distance_m());
+          map.mark_driven(track, options.topology.track_radius_m);
+          map.assume_floor_round(start_ground, options.exploration.start_radius_m);
+          return map;
+        });
+    sim.set_driver([&](const Pose2& pose, double t_s) { return explorer->update(pose, t_s); },
+                   [&] { return explorer->done(); });
+  }
+  const double exploration_budget_s =
+      options.exploration.budget_s > 0 ? options.exploration.budget_s
+                                       : 300.0 + 2.0 * arena.size_m.x() * arena.size_m.y();
+  const double budget_s = options.max_sim_time_s > 0 ? options.max_sim_time_s
+                          : explore                  ? exploration_budget_s
+                                                     : sim.route_time_budget_s();
   MissionResult result;
   result.stop_reason = sim.run(budget_s);
   result.interrupted = result.stop_reason == StopReason::interrupted;
   const double mapping_sim_s = sim.loop().sim_time_s();
+  const double mapping_distance_m = sim.distance_m();
+  // Why the mapping drive ended, in the report's words.
+  std::string mapping_stop(stop_reason_name(result.stop_reason));
+  if (explore) {
+    mapping_stop = result.stop_reason == StopReason::driver_done ? explorer->end_reason()
+                   : result.stop_reason == StopReason::timed_out ? "time_budget"
+                                                                 : mapping_stop;
+  }
+  result.mapping_complete = explore ? mapping_stop == "explored"
+                                    : result.stop_reason == StopReason::route_completed;
+  // Navigation follows a finished drive, and an exploration that ran out of time.
+  const bool mapped = result.mapping_complete || (explore && mapping_stop == "time_budget");
 
   // Planning and navigation to the goal over the maps the drive built.
   std::optional<TopologyBuild> topology;
@@ -407,7 +488,7 @@ MissionResult run_mission(const MissionOptions& options) {
   // The semantic map's class per voxel once the drive is over (the maps no longer change):
   // the topology's input and the pictures'.
   std::vector<std::uint8_t> classes;
-  if (navigate && result.stop_reason == StopReason::route_completed) {
+  if (navigate && mapped) {
     {
       const auto t0 = std::chrono::steady_clock::now();
       const int blocks = semantic->finish();
@@ -496,7 +577,8 @@ MissionResult run_mission(const MissionOptions& options) {
       {"skipped", sim.frames() - sim.frames_rendered_full() - sim.frames_rendered_depth()}};
   r["distance_m"] = sim.distance_m();
   r["route_completed"] = result.stop_reason == StopReason::route_completed;
-  r["stop_reason"] = std::string(stop_reason_name(result.stop_reason));
+  r["stop_reason"] = mapping_stop;
+  r["mapping_drive"] = explore ? "exploration" : "route";
   r["waypoints_reached"] = sim.follower().waypoints_reached();
   r["waypoints"] = sim.follower().waypoint_count();
   r["final_pose"] = pose_json(T_true);
@@ -543,6 +625,33 @@ MissionResult run_mission(const MissionOptions& options) {
     if (mapper) r["metric_map"] = mapper->report();
     if (semantic) r["semantic"] = semantic->report(mapper->grid());
     if (victims) r["victims"] = victims->report(sim.model());
+    if (reachable) {
+      // The final maps' coverage (with every point classified), as the exploration measures it.
+      std::vector<std::uint8_t> filled =
+          classes.empty() ? semantic->voxel_classes(mapper->grid()) : classes;
+      fill_unclassified(mapper->grid(), filled);
+      const TraversabilityMap seen = TraversabilityMap::from_maps(mapper->grid(), filled,
+                                                                  options.topology.traversability);
+      r["coverage"] = {{"reachable_floor_m2", reachable->area_m2()},
+                       {"observed_share", reachable->observed_share(seen)},
+                       {"mapping_distance_m", mapping_distance_m},
+                       {"mapping_time_s", mapping_sim_s}};
+      if (explore) record_coverage(seen, mapping_sim_s, mapping_distance_m);
+    }
+    if (explorer) {
+      nlohmann::json& e = r["exploration"] = explorer->report();
+      const auto or_null = [](double v) { return v >= 0 ? nlohmann::json(v) : nlohmann::json(); };
+      e["stop_reason"] = mapping_stop;
+      e["budget_s"] = budget_s;
+      e["time_s"] = mapping_sim_s;
+      e["distance_m"] = mapping_distance_m;
+      e["coverage"] = coverage.share;
+      e["time_to_90_s"] = or_null(coverage.t90_s);
+      e["time_to_99_s"] = or_null(coverage.t99_s);
+      e["distance_to_90_m"] = or_null(coverage.d90_m);
+      e["distance_to_99_m"] = or_null(coverage.d99_m);
+      e["coverage_timeline"] = coverage.timeline;
+    }
     if (topology) {
       r["topology"] = topology_report(*topology, sim.model(), *truth_map);
       r["topology"]["history"] = topology_history;
@@ -641,6 +750,7 @@ const std::vector<std::string>& report_fields() {
                                                   "distance_m",
                                                   "route_completed",
                                                   "stop_reason",
+                                                  "mapping_drive",
                                                   "waypoints_reached",
                                                   "waypoints",
                                                   "final_pose",
@@ -655,6 +765,8 @@ const std::vector<std::string>& report_fields() {
                                                   "victims",
                                                   "topology",
                                                   "navigation",
+                                                  "coverage",
+                                                  "exploration",
                                                   "pose_hash",
                                                   "determinism",
                                                   "faults",
@@ -677,9 +789,24 @@ std::string mission_summary(const nlohmann::json& r) {
   s.precision(2);
   s << "arena " << r["arena"].get<std::string>() << ", seed " << r["seed"].get<std::uint64_t>()
     << "\n";
-  s << "  route: " << r["waypoints_reached"].get<size_t>() << " of " << r["waypoints"].get<size_t>()
-    << " waypoints, " << r["stop_reason"].get<std::string>() << ", "
-    << r["distance_m"].get<double>() << " m driven\n";
+  if (r.contains("exploration")) {
+    const auto& e = r["exploration"];
+    const auto time_or_not = [](const nlohmann::json& t) {
+      if (t.is_null()) return std::string("not reached");
+      char text[32];
+      std::snprintf(text, sizeof text, "%.0f s", t.get<double>());
+      return std::string(text);
+    };
+    s << "  exploration: " << e["stop_reason"].get<std::string>() << " after "
+      << e["time_s"].get<double>() << " s, " << e["distance_m"].get<double>() << " m, "
+      << e["frontiers_visited"].get<int>() << " frontiers visited; coverage of the reachable floor "
+      << e["coverage"].get<double>() << " (90 % at " << time_or_not(e["time_to_90_s"])
+      << ", 99 % at " << time_or_not(e["time_to_99_s"]) << ")\n";
+  } else {
+    s << "  route: " << r["waypoints_reached"].get<size_t>() << " of "
+      << r["waypoints"].get<size_t>() << " waypoints, " << r["stop_reason"].get<std::string>()
+      << ", " << r["distance_m"].get<double>() << " m driven\n";
+  }
   const auto& p = r["final_pose"];
   s << "  final pose: x " << p["x_m"].get<double>() << " m, y " << p["y_m"].get<double>()
     << " m, yaw " << p["yaw_deg"].get<double>() << " deg; odometry error "
@@ -723,6 +850,8 @@ std::string mission_summary(const nlohmann::json& r) {
     }
     s << "), " << t["edges"].get<size_t>() << " edges, " << t["edges_crossing_walls"].get<size_t>()
       << " crossing true walls\n";
+  }
+  if (r.contains("navigation")) {
     const auto& n = r["navigation"];
     s << "  navigation: " << (n["goal_reached"].get<bool>() ? "goal reached" : "goal NOT reached")
       << " (" << n["stop_reason"].get<std::string>() << "), " << n["path_nodes"].get<size_t>()

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/explorer.hpp"
 #include "app/metric_mapper.hpp"
 #include "app/navigator.hpp"
 #include "app/semantic_mapper.hpp"
@@ -29,6 +30,10 @@ struct MissionOptions {
   FaultOptions faults;          // injected faults (scenario `faults`)
   double max_sim_time_s = 0.0;  // 0: the route's own time budget
   bool steer_by_ground_truth = false;
+  // Explore instead of driving the arena's route (an arena without a route always explores):
+  // frontiers on the maps as they grow (app/explorer.hpp). Needs the semantic map.
+  bool explore = false;
+  ExplorationOptions exploration;
   bool write_files = true;
   bool metric_map = true;            // build, score and export the occupancy grid
   bool map_by_ground_truth = false;  // map from the true camera pose instead of odometry
@@ -61,6 +66,9 @@ struct MissionOptions {
 struct MissionResult {
   nlohmann::json report;
   StopReason stop_reason = StopReason::running;  // of the mapping drive
+  // The mapping drive did its job: the route driven to its end, or the exploration out of
+  // frontiers (not out of time, not enclosed or stuck).
+  bool mapping_complete = false;
   bool navigated = false;                        // the navigation phase ran
   bool goal_reached = false;
   // SIGINT or SIGTERM stopped it (install_interrupt_handlers): what was finished is written,

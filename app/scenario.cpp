@@ -281,6 +281,17 @@ Scenario load_scenario(const std::filesystem::path& path) {
     rates.finish();
   }
 
+  if (top.has("exploration")) {
+    // Present (even as {}): explore instead of driving the route (app/explorer.hpp).
+    FieldReader exploration = top.map("exploration");
+    m.explore = true;
+    m.exploration.budget_s = exploration.non_negative_or("budget_s", m.exploration.budget_s);
+    if (exploration.has("replan_every_s")) {
+      m.exploration.replan_every_s = exploration.positive("replan_every_s");
+    }
+    exploration.finish();
+  }
+
   if (top.has("modules")) {
     FieldReader modules = top.map("modules");
     m.semantic_map = modules.boolean_or("semantic_map", true);

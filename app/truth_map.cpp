@@ -142,4 +142,26 @@ bool crosses_true_wall(const ArenaModel& model, const Eigen::Vector2d& a_m,
   return false;
 }
 
+ReachableFloor::ReachableFloor(const ArenaModel& model, const CellSpec& spec,
+                               const TraversabilityParams& body, const Eigen::Vector2d& start_m)
+    : resolution_m_(spec.resolution_m) {
+  const TraversabilityMap truth = true_traversability(model, spec, body);
+  Eigen::Vector2d start = start_m;
+  if (!truth.free_at(start)) truth.nearest_free(start_m, 0.5, start);
+  const std::vector<std::uint8_t> reached = truth.reachable_from(start);
+  for (size_t i = 0; i < reached.size(); ++i) {
+    if (reached[i]) cells_.push_back(i);
+  }
+}
+
+double ReachableFloor::observed_share(const TraversabilityMap& map) const {
+  if (cells_.empty()) return 0.0;
+  size_t seen = 0;
+  for (const size_t i : cells_) {
+    const CellKind k = map.kind(i);
+    seen += k == CellKind::floor || k == CellKind::inclined_ramp || k == CellKind::flat_ramp;
+  }
+  return double(seen) / double(cells_.size());
+}
+
 }  // namespace rescue

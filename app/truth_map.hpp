@@ -3,6 +3,8 @@
 // navigation: what a robot knowing the arena exactly could drive, and which edges truly cross a
 // wall.
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "mapping/traversability.hpp"
@@ -15,6 +17,22 @@ namespace rescue {
 // obstacles.
 TraversabilityMap true_traversability(const ArenaModel& model, const CellSpec& spec,
                                       const TraversabilityParams& params);
+
+// The floor the robot's body (params without margin) can reach from a start (world x, y) in
+// the true arena: the cells its centre can reach, the yardstick of exploration's coverage.
+class ReachableFloor {
+ public:
+  ReachableFloor(const ArenaModel& model, const CellSpec& spec, const TraversabilityParams& body,
+                 const Eigen::Vector2d& start_m);
+  size_t cells() const { return cells_.size(); }
+  double area_m2() const { return double(cells_.size()) * resolution_m_ * resolution_m_; }
+  // The share (0 to 1) of those cells where `map` (on the same cells) knows a walkable surface.
+  double observed_share(const TraversabilityMap& map) const;
+
+ private:
+  std::vector<size_t> cells_;
+  double resolution_m_;
+};
 
 // True when the segment a-b (world, m) crosses a true wall's footprint.
 bool crosses_true_wall(const ArenaModel& model, const Eigen::Vector2d& a_m,

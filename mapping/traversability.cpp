@@ -7,6 +7,7 @@
 #include <queue>
 #include <stdexcept>
 
+#include "engine/pose.hpp"
 #include "perception/seg_dataset.hpp"
 
 namespace rescue {
@@ -30,6 +31,14 @@ bool walkable(CellKind k) {
 }
 
 }  // namespace
+
+CellSpec cells_of(const GridSpec& grid) {
+  CellSpec spec;
+  spec.origin_m = grid.origin_m.head<2>();
+  spec.resolution_m = grid.resolution_m;
+  spec.dims = grid.dims.head<2>();
+  return spec;
+}
 
 TraversabilityMap::TraversabilityMap(const CellSpec& spec, std::vector<CellKind> kind,
                                      std::vector<float> surface_z_m,
@@ -144,6 +153,38 @@ void TraversabilityMap::mark_driven(const std::vector<Eigen::Vector3d>& track_m,
   inflate();
 }
 
+void TraversabilityMap::assume_floor_round(const Eigen::Vector3d& p_m, double radius_m) {
+  const double step = 0.25 * spec_.resolution_m;
+  const double reach = radius_m + 0.5;  // how far past the blind range a known cell may be
+  std::vector<size_t> ray;
+  std::vector<std::uint8_t> marked(spec_.cell_count(), 0);
+  constexpr int kRays = 720;
+  for (int k = 0; k < kRays; ++k) {
+    const double a = 2.0 * M_PI * k / kRays;
+    const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+    ray.clear();
+    for (double r = 0.0; r <= reach; r += step) {
+      const Eigen::Vector2i c = cell_of(p_m.head<2>() + r * dir);
+      if (!contains(c)) break;
+      const size_t i = index(c);
+      if (kind_[i] == CellKind::unknown) {
+        if (r <= radius_m && (ray.empty() || ray.back() != i)) ray.push_back(i);
+        continue;
+      }
+      if (walkable(kind_[i]) && std::abs(surface_z_[i] - p_m.z()) <= params_.max_step_m) {
+        for (const size_t j : ray) marked[j] = 1;
+      }
+      if (!(walkable(kind_[i]) && r <= radius_m)) break;  // the driven track: look past it
+    }
+  }
+  for (size_t i = 0; i < marked.size(); ++i) {
+    if (!marked[i]) continue;
+    kind_[i] = CellKind::floor;
+    surface_z_[i] = float(p_m.z());
+  }
+  inflate();
+}
+
 TraversabilityMap TraversabilityMap::from_maps(const OccupancyGrid& grid,
                                                const std::vector<std::uint8_t>& voxel_classes,
                                                const TraversabilityParams& params) {
@@ -151,10 +192,7 @@ TraversabilityMap TraversabilityMap::from_maps(const OccupancyGrid& grid,
   if (voxel_classes.size() != g.voxel_count()) {
     throw std::invalid_argument("TraversabilityMap::from_maps: one class per voxel expected");
   }
-  CellSpec spec;
-  spec.origin_m = g.origin_m.head<2>();
-  spec.resolution_m = g.resolution_m;
-  spec.dims = g.dims.head<2>();
+  const CellSpec spec = cells_of(g);
   std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
   std::vector<float> surface(spec.cell_count(), 0.0f);
   std::vector<CellKind> walk(spec.cell_count(), CellKind::unknown);  // the surface's own kind
@@ -280,6 +318,47 @@ bool TraversabilityMap::step_ok(size_t a, size_t b) const {
   return std::abs(surface_z_[a] - surface_z_[b]) <= params_.max_step_m;
 }
 
+bool TraversabilityMap::level_across(size_t i, const Eigen::Vector2d& offset_m) const {
+  const int nx = spec_.dims.x();
+  const Eigen::Vector2d c = centre_of({int(i % size_t(nx)), int(i / size_t(nx))});
+  for (const double side : {1.0, -1.0}) {
+    const Eigen::Vector2i q = cell_of(c + side * offset_m);
+    if (!contains(q)) continue;
+    const size_t j = index(q);
+    if (kind_[j] == CellKind::obstacle) return false;
+    if (walkable(kind_[j]) && !step_ok(i, j)) return false;
+  }
+  return true;
+}
+
+bool TraversabilityMap::along_slope(size_t i, int dx, int dy) const {
+  if (kind_[i] != CellKind::inclined_ramp) return true;
+  // The surface's gradient over 3 cells either way (0.6 m: the voxel layers of a 15.8 deg
+  // ramp step every 0.36 m), from walkable cells only.
+  const int nx = spec_.dims.x();
+  const int x = int(i % size_t(nx)), y = int(i / size_t(nx));
+  const auto height = [&](int u, int v, float& z) {
+    const Eigen::Vector2i c(u, v);
+    if (!contains(c) || !walkable(kind_[index(c)])) return false;
+    z = surface_z_[index(c)];
+    return true;
+  };
+  constexpr int kSpan = 3;
+  float a = 0, b = 0, c = 0, d = 0;
+  const double gx = height(x + kSpan, y, a) && height(x - kSpan, y, b) ? double(a - b) : 0.0;
+  const double gy = height(x, y + kSpan, c) && height(x, y - kSpan, d) ? double(c - d) : 0.0;
+  const double g = std::hypot(gx, gy);
+  if (g < 1e-6) return false;  // a ramp cell whose slope cannot be told: not driven over
+  const double cos_angle = std::abs(gx * dx + gy * dy) / (g * std::hypot(dx, dy));
+  return cos_angle >= std::cos(deg_to_rad(30.0));
+}
+
+bool TraversabilityMap::level_round(size_t i) const {
+  const double h = params_.half_track_m, d = h / std::sqrt(2.0);
+  return level_across(i, {h, 0.0}) && level_across(i, {0.0, h}) && level_across(i, {d, d}) &&
+         level_across(i, {d, -d});
+}
+
 bool TraversabilityMap::segment_free(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const {
   const double length = (b_m - a_m).norm();
   const int n = std::max(1, int(std::ceil(length / (0.25 * spec_.resolution_m))));
@@ -310,6 +389,11 @@ void TraversabilityMap::for_each_move(size_t i, Visit&& visit) const {
       // No cutting corners: a diagonal move needs both cells beside it.
       const bool diagonal = dx != 0 && dy != 0;
       if (diagonal && (blocked_[index({x + dx, y})] || blocked_[index({x, y + dy})])) continue;
+      if (params_.level_wheels_on_paths &&
+          (!level_across(j, Eigen::Vector2d(-dy, dx).normalized() * params_.half_track_m) ||
+           !along_slope(j, dx, dy) || !along_slope(i, dx, dy))) {
+        continue;
+      }
       visit(j, spec_.resolution_m * (diagonal ? std::sqrt(2.0) : 1.0));
     }
   }
@@ -351,11 +435,12 @@ bool TraversabilityMap::segment_drivable(const Eigen::Vector2d& a_m,
   return true;
 }
 
-std::vector<size_t> TraversabilityMap::path_between(const std::vector<size_t>& sources,
-                                                    const std::vector<std::uint8_t>& target,
-                                                    double* length_m) const {
-  std::vector<double> dist(spec_.cell_count(), std::numeric_limits<double>::infinity());
-  std::vector<size_t> previous(spec_.cell_count(), std::numeric_limits<size_t>::max());
+template <typename Stop>
+size_t TraversabilityMap::dijkstra(const std::vector<size_t>& sources, std::vector<double>& dist,
+                                   std::vector<size_t>& previous, Stop&& stop) const {
+  constexpr size_t kNone = std::numeric_limits<size_t>::max();
+  dist.assign(spec_.cell_count(), std::numeric_limits<double>::infinity());
+  previous.assign(spec_.cell_count(), kNone);
   using Item = std::pair<double, size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   for (const size_t s : sources) {
@@ -367,14 +452,7 @@ std::vector<size_t> TraversabilityMap::path_between(const std::vector<size_t>& s
     const size_t i = queue.top().second;
     queue.pop();
     if (d > dist[i]) continue;
-    if (target[i]) {
-      std::vector<size_t> path;
-      for (size_t c = i; c != std::numeric_limits<size_t>::max(); c = previous[c])
-        path.push_back(c);
-      std::reverse(path.begin(), path.end());
-      if (length_m) *length_m = d;
-      return path;
-    }
+    if (stop(i)) return i;
     for_each_move(i, [&](size_t j, double step_m) {
       if (d + step_m < dist[j]) {
         dist[j] = d + step_m;
@@ -383,7 +461,31 @@ std::vector<size_t> TraversabilityMap::path_between(const std::vector<size_t>& s
       }
     });
   }
-  return {};
+  return kNone;
+}
+
+std::vector<size_t> TraversabilityMap::path_between(const std::vector<size_t>& sources,
+                                                    const std::vector<std::uint8_t>& target,
+                                                    double* length_m) const {
+  constexpr size_t kNone = std::numeric_limits<size_t>::max();
+  std::vector<double> dist;
+  std::vector<size_t> previous;
+  const size_t end = dijkstra(sources, dist, previous, [&](size_t i) { return target[i] != 0; });
+  if (end == kNone) return {};
+  std::vector<size_t> path;
+  for (size_t c = end; c != kNone; c = previous[c]) path.push_back(c);
+  std::reverse(path.begin(), path.end());
+  if (length_m) *length_m = dist[end];
+  return path;
+}
+
+std::vector<double> TraversabilityMap::distances_from(const std::vector<size_t>& sources,
+                                                      std::vector<size_t>* previous) const {
+  std::vector<double> dist;
+  std::vector<size_t> before;
+  dijkstra(sources, dist, before, [](size_t) { return false; });
+  if (previous) *previous = std::move(before);
+  return dist;
 }
 
 double TraversabilityMap::shortest_path_m(const Eigen::Vector2d& a_m,

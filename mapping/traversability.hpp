@@ -30,6 +30,12 @@ struct TraversabilityParams {
   double max_surface_m = 0.6;  // surfaces above this (wall tops) are not walked on
   // The wheels' lines run this far to each side of the centre (half the P3-AT's 0.40 m track).
   double half_track_m = 0.2;
+  // Paths keep the wheels level: a move is taken only where the ground half_track_m to either
+  // side of the new cell, across the move, is no obstacle and within max_step_m of the cell
+  // (exploration's paths go anywhere, and across a ramp's side one wheel line climbs it while
+  // the other stays below: the robot rolls over; the graph's edges are checked by
+  // segment_drivable instead); and on inclined ramps moves run up or down the slope.
+  bool level_wheels_on_paths = false;
 };
 
 // Cells of `resolution_m` over x, y from `origin_m` (world frame, corner of cell 0).
@@ -39,6 +45,9 @@ struct CellSpec {
   Eigen::Vector2i dims = Eigen::Vector2i::Zero();
   size_t cell_count() const { return size_t(dims.x()) * size_t(dims.y()); }
 };
+
+// The cells of a grid's x, y layers (the metric map's columns).
+CellSpec cells_of(const GridSpec& grid);
 
 class TraversabilityMap {
  public:
@@ -61,6 +70,13 @@ class TraversabilityMap {
   // of a drive is never in view.)
   void mark_driven(const std::vector<Eigen::Vector3d>& track_m, double radius_m);
 
+  // The ground the camera's blind range hides round where the robot stands (p_m: world x, y
+  // and the ground's z): along each ray from p, unknown cells up to radius_m become floor at
+  // p's height when the first known cell past them is walkable within a step of it (a ray
+  // that meets an obstacle or nothing known stays unknown: a wall nearer than the blind
+  // range is not taken for floor).
+  void assume_floor_round(const Eigen::Vector3d& p_m, double radius_m);
+
   const CellSpec& spec() const { return spec_; }
   const TraversabilityParams& params() const { return params_; }
   bool contains(const Eigen::Vector2i& cell) const {
@@ -77,6 +93,9 @@ class TraversabilityMap {
   // radius, no unknown cell within unknown_radius_m.
   bool free(size_t i) const { return !blocked_[i]; }
   bool free_at(const Eigen::Vector2d& p_m) const;
+  // The ground half_track_m round cell i (8 directions) holds no obstacle and no walkable
+  // cell more than max_step_m from i's surface: the robot can turn in place there.
+  bool level_round(size_t i) const;
   // The kind of surface under a point (unknown outside the map).
   CellKind kind_at(const Eigen::Vector2d& p_m) const;
 
@@ -96,6 +115,11 @@ class TraversabilityMap {
   std::vector<size_t> path_between(const std::vector<size_t>& sources,
                                    const std::vector<std::uint8_t>& target,
                                    double* length_m = nullptr) const;
+  // Length of the shortest such path from any of the source cells to every cell (infinity
+  // where there is none) and, with `previous`, each cell's predecessor on it (SIZE_MAX at the
+  // sources and the cells not reached).
+  std::vector<double> distances_from(const std::vector<size_t>& sources,
+                                     std::vector<size_t>* previous = nullptr) const;
   // Free cells reachable from a point (as shortest_path_m moves), as a mask per cell.
   std::vector<std::uint8_t> reachable_from(const Eigen::Vector2d& p_m) const;
   // The free cell nearest a point (breadth-first over cells, up to max_distance_m); false if
@@ -105,6 +129,17 @@ class TraversabilityMap {
 
  private:
   bool step_ok(size_t a, size_t b) const;
+  // The ground at offset_m (world, from cell i's centre) and its opposite is no obstacle and,
+  // where walkable, within max_step_m of i's surface.
+  bool level_across(size_t i, const Eigen::Vector2d& offset_m) const;
+  // Off inclined ramps always; on one, when the move (dx, dy) runs within 30 degrees of the
+  // slope, up or down: a ramp is driven straight, never across.
+  bool along_slope(size_t i, int dx, int dy) const;
+  // Dijkstra from the sources over the moves of for_each_move into dist and previous, until
+  // stop(cell) says so for a cell taken from the queue; returns that cell, or SIZE_MAX.
+  template <typename Stop>
+  size_t dijkstra(const std::vector<size_t>& sources, std::vector<double>& dist,
+                  std::vector<size_t>& previous, Stop&& stop) const;
   // Calls visit(j, length_m) for each move from cell i the paths take: to a free 8-neighbour
   // within a step, diagonals only with both cells beside them free.
   template <typename Visit>

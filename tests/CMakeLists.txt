@@ -19,6 +19,7 @@ set(RESCUE_TESTS
   seg_dataset_test
   semantic_map_test
   topology_test
+  explorer_test
   route_follower_test
   scenario_test
   module_timing_test

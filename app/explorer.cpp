@@ -1,0 +1,322 @@
+#include "app/explorer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "robot/route_follower.hpp"
+
+namespace rescue {
+
+namespace {
+
+constexpr size_t kNone = std::numeric_limits<size_t>::max();
+// A frontier still counts as the one aimed at while frontier cells remain this near the cell
+// the goal was chosen for (m).
+constexpr double kSameFrontierM = 0.3;
+constexpr double kGoalToleranceM = 0.15;
+constexpr double kFacedDeg = 10.0;  // facing the frontier within this ends the turn
+
+}  // namespace
+
+Explorer::Explorer(const ControllerParams& controller, const ExplorationOptions& options,
+                   MapSource maps)
+    : controller_(controller), options_(options), maps_(std::move(maps)) {}
+
+void Explorer::finish(const std::string& reason) {
+  state_ = State::done;
+  end_reason_ = reason;
+  if (!targets_.empty() && targets_.back().outcome == "running") targets_.back().outcome = reason;
+}
+
+std::vector<size_t> Explorer::source_cells(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2i c = map_->cell_of(p);
+  if (map_->contains(c) && map_->free(map_->index(c))) return {map_->index(c)};
+  // Beside a wall the robot's own cell may be blocked by the margin: the nearest free one.
+  Eigen::Vector2d q;
+  if (!map_->nearest_free(p, 0.5, q)) return {};
+  return {map_->index(map_->cell_of(q))};
+}
+
+bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
+  const Eigen::Vector2d p(pose.x_m, pose.y_m);
+  map_ = maps_(final_check);
+  ++refreshes_;
+  ignore_.resize(map_->spec().cell_count(), 0);
+  clusters_ = find_frontiers(*map_, options_.frontiers, &ignore_);
+  const std::vector<size_t> sources = source_cells(p);
+  if (sources.empty()) {
+    reachable_area_m2_ = 0.0;
+    return false;
+  }
+  std::vector<size_t> previous;
+  const std::vector<double> dist = map_->distances_from(sources, &previous);
+  const double cell_m2 = map_->spec().resolution_m * map_->spec().resolution_m;
+  reachable_area_m2_ =
+      cell_m2 * double(std::count_if(dist.begin(), dist.end(), [](double d) { return std::isfinite(d); }));
+  score_frontiers(*map_, dist, options_.frontiers, clusters_);
+  const int r = int(std::ceil(options_.give_up_radius_m / map_->spec().resolution_m));
+  for (const FrontierCluster& c : clusters_) {
+    if (c.goal_cell == kNone) break;  // the unreachable ones come last
+    const auto looked = std::find_if(looked_.begin(), looked_.end(), [&](const Looked& l) {
+      return (l.at_m - c.look_at_m).norm() <= kSameFrontierM;
+    });
+    if (looked != looked_.end() && looked->times >= options_.max_attempts) {
+      // Looked at often enough: what is left there cannot be seen from where the robot goes.
+      const Eigen::Vector2i a = map_->cell_of(looked->at_m);
+      for (int dy = -r; dy <= r; ++dy) {
+        for (int dx = -r; dx <= r; ++dx) {
+          const Eigen::Vector2i q(a.x() + dx, a.y() + dy);
+          if (map_->contains(q) && (dx * dx + dy * dy) <= r * r) ignore_[map_->index(q)] = 1;
+        }
+      }
+      ++given_up_;
+      continue;
+    }
+    goal_cell_ = c.goal_cell;
+    goal_m_ = map_->centre_of({int(goal_cell_ % size_t(map_->spec().dims.x())),
+                               int(goal_cell_ / size_t(map_->spec().dims.x()))});
+    look_at_m_ = c.look_at_m;
+    path_m_.clear();
+    for (size_t i = goal_cell_; i != kNone; i = previous[i]) {
+      path_m_.push_back(map_->centre_of(
+          {int(i % size_t(map_->spec().dims.x())), int(i / size_t(map_->spec().dims.x()))}));
+    }
+    std::reverse(path_m_.begin(), path_m_.end());
+    path_next_ = 0;
+    ++selected_;
+    if (targets_.size() < kMaxTargets) {
+      targets_.push_back({t_s, goal_m_, look_at_m_, c.path_m, c.cells.size(), "running"});
+    }
+    leg_start_s_ = t_s;
+    leg_budget_s_ = options_.slack_s + 2.0 * c.path_m / controller_.speed_mps;
+    next_refresh_s_ = t_s + options_.replan_every_s;
+    return true;
+  }
+  return false;
+}
+
+bool Explorer::plan_path(const Eigen::Vector2d& p) {
+  if (goal_cell_ >= map_->spec().cell_count() || !map_->free(goal_cell_)) return false;
+  std::vector<std::uint8_t> target(map_->spec().cell_count(), 0);
+  target[goal_cell_] = 1;
+  const std::vector<size_t> cells = map_->path_between(source_cells(p), target);
+  if (cells.empty()) return false;
+  path_m_.clear();
+  const int nx = map_->spec().dims.x();
+  for (const size_t i : cells) path_m_.push_back(map_->centre_of({int(i % size_t(nx)), int(i / size_t(nx))}));
+  path_next_ = 0;
+  ++replans_;
+  return true;
+}
+
+void Explorer::next_waypoint(const Eigen::Vector2d& p) {
+  // The farthest path point within the lookahead that a straight drive from here reaches,
+  // taking the points in order (a leg never cuts a corner the path goes round).
+  size_t best = kNone;
+  double along = 0.0;
+  for (size_t j = path_next_; j < path_m_.size(); ++j) {
+    if (j > path_next_) along += (path_m_[j] - path_m_[j - 1]).norm();
+    if (along > options_.lookahead_m) break;
+    if (!map_->segment_drivable(p, path_m_[j])) {
+      if (best == kNone) best = j;  // next to a wall: the next cell of the path as it is
+      break;
+    }
+    best = j;
+  }
+  if (best == kNone) {
+    waypoint_m_ = goal_m_;
+    path_next_ = path_m_.size();
+    return;
+  }
+  waypoint_m_ = path_m_[best];
+  path_next_ = best + 1;
+}
+
+bool Explorer::target_still_open() const {
+  for (const FrontierCluster& c : clusters_) {
+    for (const size_t i : c.cells) {
+      const int nx = map_->spec().dims.x();
+      if ((map_->centre_of({int(i % size_t(nx)), int(i / size_t(nx))}) - look_at_m_).norm() <=
+          kSameFrontierM) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+void Explorer::give_up_target(const std::string& outcome) {
+  if (!targets_.empty() && targets_.back().outcome == "running") targets_.back().outcome = outcome;
+  count_attempt();  // as a look: the map may open the way later, but not for ever
+}
+
+void Explorer::count_attempt() {
+  const auto looked = std::find_if(looked_.begin(), looked_.end(), [&](const Looked& l) {
+    return (l.at_m - look_at_m_).norm() <= kSameFrontierM;
+  });
+  if (looked != looked_.end()) {
+    ++looked->times;
+  } else {
+    looked_.push_back({look_at_m_, 1});
+  }
+}
+
+Twist Explorer::drive_to(const Pose2& pose, const Eigen::Vector2d& target) const {
+  const Eigen::Vector2d d = target - Eigen::Vector2d(pose.x_m, pose.y_m);
+  const double error = wrap_angle_rad(std::atan2(d.y(), d.x()) - pose.yaw_rad);
+  Twist twist;
+  twist.omega_radps = RouteFollower::turn_rate(controller_, error);
+  if (std::abs(error) <= deg_to_rad(controller_.turn_in_place_above_deg)) {
+    const bool on_ramp =
+        map_ && map_->kind_at({pose.x_m, pose.y_m}) == CellKind::inclined_ramp;
+    twist.v_mps = on_ramp ? std::min(options_.ramp_speed_mps, controller_.speed_mps)
+                          : controller_.speed_mps;
+  }
+  return twist;
+}
+
+Twist Explorer::update(const Pose2& pose, double t_s) {
+  const Eigen::Vector2d p(pose.x_m, pose.y_m);
+  Twist twist;
+  switch (state_) {
+    case State::done:
+      return Twist{};
+    case State::spin:
+      if (!spin_started_) {
+        spin_started_ = true;
+        start_m_ = p;
+        last_yaw_rad_ = pose.yaw_rad;
+      }
+      spun_rad_ += std::abs(wrap_angle_rad(pose.yaw_rad - last_yaw_rad_));
+      last_yaw_rad_ = pose.yaw_rad;
+      if (spun_rad_ >= deg_to_rad(options_.spin_deg)) {
+        state_ = State::plan;
+        break;
+      }
+      twist.omega_radps = controller_.max_turn_rate_radps;
+      break;
+    case State::plan:
+      if (!choose_target(pose, t_s, false) && !choose_target(pose, t_s, true)) {
+        // Enclosed: little free floor is reachable from where the robot started.
+        const std::vector<size_t> from_start = source_cells(start_m_);
+        const std::vector<double> dist =
+            from_start.empty() ? std::vector<double>{} : map_->distances_from(from_start);
+        const double cell_m2 = map_->spec().resolution_m * map_->spec().resolution_m;
+        start_area_m2_ = cell_m2 * double(std::count_if(dist.begin(), dist.end(), [](double d) {
+                           return std::isfinite(d);
+                         }));
+        const bool enclosed = start_area_m2_ < options_.enclosed_area_m2;
+        finish(enclosed ? "start_enclosed" : "explored");
+        return Twist{};
+      }
+      next_waypoint(p);
+      state_ = State::drive;
+      break;
+    case State::drive: {
+      if (t_s >= next_refresh_s_) {
+        next_refresh_s_ = t_s + options_.replan_every_s;
+        map_ = maps_(false);
+        ++refreshes_;
+        clusters_ = find_frontiers(*map_, options_.frontiers, &ignore_);
+        if (!target_still_open()) {
+          // Seen on the way: on to the next one.
+          if (targets_.size() && targets_.back().outcome == "running")
+            targets_.back().outcome = "frontier_gone";
+          state_ = State::plan;
+          break;
+        }
+        if (!plan_path(p)) {
+          give_up_target("unreachable");
+          state_ = State::plan;
+          break;
+        }
+        next_waypoint(p);
+      }
+      if ((goal_m_ - p).norm() <= kGoalToleranceM) {
+        state_ = State::look;
+        break;
+      }
+      if ((waypoint_m_ - p).norm() <= controller_.waypoint_tolerance_m) next_waypoint(p);
+      if (t_s - leg_start_s_ > leg_budget_s_) {
+        give_up_target("stuck");
+        if (++failures_ > options_.max_failures) {
+          finish("stuck");
+          return Twist{};
+        }
+        state_ = State::backoff;
+        until_s_ = t_s + options_.backoff_s;
+        twist.v_mps = -options_.backoff_speed_mps;
+        break;
+      }
+      twist = drive_to(pose, waypoint_m_);
+      break;
+    }
+    case State::look: {
+      const Eigen::Vector2d d = look_at_m_ - p;
+      const double error = wrap_angle_rad(std::atan2(d.y(), d.x()) - pose.yaw_rad);
+      if (std::abs(error) <= deg_to_rad(kFacedDeg)) {
+        state_ = State::hold;
+        until_s_ = t_s + options_.look_hold_s;
+        break;
+      }
+      twist.omega_radps = RouteFollower::turn_rate(controller_, error);
+      break;
+    }
+    case State::hold:
+      if (t_s >= until_s_) {
+        ++visited_;
+        failures_ = 0;
+        if (!targets_.empty() && targets_.back().outcome == "running")
+          targets_.back().outcome = "looked_at";
+        count_attempt();
+        state_ = State::plan;
+      }
+      break;
+    case State::backoff:
+      if (t_s >= until_s_) {
+        state_ = State::plan;
+        break;
+      }
+      twist.v_mps = -options_.backoff_speed_mps;
+      break;
+  }
+  // The watchdog: commanded to move, the robot must move or turn now and then.
+  if (twist.v_mps == 0.0 && twist.omega_radps == 0.0) {
+    still_since_s_ = -1.0;
+  } else if (still_since_s_ < 0 ||
+             std::hypot(pose.x_m - still_pose_.x_m, pose.y_m - still_pose_.y_m) >=
+                 options_.no_motion_m ||
+             std::abs(wrap_angle_rad(pose.yaw_rad - still_pose_.yaw_rad)) >= deg_to_rad(5.0)) {
+    still_pose_ = pose;
+    still_since_s_ = t_s;
+  } else if (t_s - still_since_s_ >= options_.no_motion_s) {
+    finish("robot_cannot_move");
+    return Twist{};
+  }
+  return twist;
+}
+
+nlohmann::json Explorer::report() const {
+  nlohmann::json targets = nlohmann::json::array();
+  for (const ExplorationTarget& t : targets_) {
+    targets.push_back({{"t_s", t.t_s},
+                       {"goal_m", {t.goal_m.x(), t.goal_m.y()}},
+                       {"look_at_m", {t.look_at_m.x(), t.look_at_m.y()}},
+                       {"path_m", t.path_m},
+                       {"cluster_cells", t.cluster_cells},
+                       {"outcome", t.outcome}});
+  }
+  return {{"end_reason", end_reason_},
+          {"targets_chosen", selected_},
+          {"frontiers_visited", visited_},
+          {"frontiers_given_up", given_up_},
+          {"map_rebuilds", refreshes_},
+          {"replans", replans_},
+          {"frontier_clusters_left", clusters_.size()},
+          {"reachable_area_m2", reachable_area_m2_},
+          {"start_reachable_area_m2", start_area_m2_},
+          {"targets", targets}};
+}
+
+}  // namespace rescue

@@ -1,0 +1,126 @@
+#pragma once
+// Autonomous exploration, the mapping drive without a route: look round at the start, then
+// again and again pick the best frontier of the map as it is (mapping/frontiers.hpp), plan the
+// shortest path to a cell it can be seen from over the traversability map, drive there with
+// the study's controller (turn in place, then 0.2 m/s; slower on inclined ramps), face the
+// frontier and replan. Ends when no reachable frontier is left, or with the reason it cannot
+// go on (the mission's time budget ends it from outside).
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "engine/pose.hpp"
+#include "mapping/frontiers.hpp"
+#include "mapping/traversability.hpp"
+#include "robot/robot_params.hpp"
+
+namespace rescue {
+
+struct ExplorationOptions {
+  // Simulated seconds the exploration may take; 0: 300 s plus 2 s per square metre of arena.
+  double budget_s = 0.0;
+  double replan_every_s = 4.0;  // while driving, the map is rebuilt and the target checked
+  double spin_deg = 360.0;      // the look round at the start
+  double look_hold_s = 1.0;     // standing at a goal facing its frontier
+  // The camera sees nothing nearer than 0.8 m: the ground within this of the start, which the
+  // robot stands on, is taken for floor at its height where the map has not seen it.
+  double start_radius_m = 0.9;
+  double lookahead_m = 2.0;  // a straight leg follows the path at most this far
+  double ramp_speed_mps = 0.12;
+  double slack_s = 15.0;  // a leg not done in slack_s plus twice its length at speed is stuck
+  double backoff_s = 2.0;
+  double backoff_speed_mps = 0.1;
+  int max_attempts = 2;           // a frontier looked at this often and still open is given up
+  double give_up_radius_m = 0.5;  // frontier cells this near a given-up one are left out
+  int max_failures = 8;           // targets given up in a row before exploration ends stuck
+  // With no frontier left and less free floor than this reachable from where the robot
+  // started, the start is enclosed (m^2).
+  double enclosed_area_m2 = 2.0;
+  // Commanded to move this long with less than no_motion_m and 5 degrees of motion: the robot
+  // cannot move.
+  double no_motion_s = 15.0;
+  double no_motion_m = 0.05;
+  FrontierParams frontiers;
+};
+
+// One target the explorer chose (kept for the report).
+struct ExplorationTarget {
+  double t_s = 0.0;
+  Eigen::Vector2d goal_m, look_at_m;
+  double path_m = 0.0;
+  size_t cluster_cells = 0;
+  std::string outcome;  // looked_at, frontier_gone, stuck, unreachable, running
+};
+
+class Explorer {
+ public:
+  // The map the explorer plans on, as the maps are now; `final_check` when the explorer is
+  // about to end for want of frontiers (the source should first bring its classes up to
+  // date). The robot's start (world x, y) anchors the start disc.
+  using MapSource = std::function<TraversabilityMap(bool final_check)>;
+  Explorer(const ControllerParams& controller, const ExplorationOptions& options, MapSource maps);
+
+  // The command for the controller tick at `pose` (the pose the robot steers by).
+  Twist update(const Pose2& pose, double sim_time_s);
+  bool done() const { return state_ == State::done; }
+  // explored (no reachable frontier left), start_enclosed, robot_cannot_move, stuck; empty
+  // while it runs.
+  const std::string& end_reason() const { return end_reason_; }
+  int frontiers_visited() const { return visited_; }
+  // The report section `exploration` (the mission adds coverage, time and distance).
+  nlohmann::json report() const;
+
+ private:
+  enum class State { spin, plan, drive, look, hold, backoff, done };
+  void finish(const std::string& reason);
+  // Rebuilds the map; picks the best reachable frontier and its path (false: none).
+  bool choose_target(const Pose2& pose, double t_s, bool final_check);
+  // The shortest path from the robot to goal_cell_ on the current map, as points (false: none).
+  bool plan_path(const Eigen::Vector2d& p);
+  void next_waypoint(const Eigen::Vector2d& p);
+  void give_up_target(const std::string& outcome);
+  void count_attempt();  // one more look at (or failed drive to) the current frontier
+  bool target_still_open() const;
+  Twist drive_to(const Pose2& pose, const Eigen::Vector2d& target) const;
+  std::vector<size_t> source_cells(const Eigen::Vector2d& p) const;
+
+  ControllerParams controller_;
+  ExplorationOptions options_;
+  MapSource maps_;
+  std::optional<TraversabilityMap> map_;
+  std::vector<FrontierCluster> clusters_;  // of the current map
+  std::vector<std::uint8_t> ignore_;       // frontier cells given up
+  struct Looked {
+    Eigen::Vector2d at_m;
+    int times;
+  };
+  std::vector<Looked> looked_;
+  State state_ = State::spin;
+  std::string end_reason_;
+  // The current target.
+  size_t goal_cell_ = SIZE_MAX;
+  Eigen::Vector2d goal_m_ = Eigen::Vector2d::Zero(), look_at_m_ = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> path_m_;  // cell centres from the robot to the goal
+  size_t path_next_ = 0;                 // the first path point not passed yet
+  Eigen::Vector2d waypoint_m_ = Eigen::Vector2d::Zero();
+  double leg_start_s_ = 0.0, leg_budget_s_ = 0.0, until_s_ = 0.0, next_refresh_s_ = 0.0;
+  // The spin: yaw turned so far, and the yaw at the last tick.
+  double spun_rad_ = 0.0, last_yaw_rad_ = 0.0;
+  bool spin_started_ = false;
+  // The motion watchdog: where the robot was when it last moved, and how long since.
+  Pose2 still_pose_;
+  double still_since_s_ = -1.0;
+  int failures_ = 0, visited_ = 0, selected_ = 0, given_up_ = 0, refreshes_ = 0, replans_ = 0;
+  double reachable_area_m2_ = 0.0;  // free floor reachable from the robot at the last plan
+  double start_area_m2_ = 0.0;      // and from its start, when it ended for want of frontiers
+  Eigen::Vector2d start_m_ = Eigen::Vector2d::Zero();
+  std::vector<ExplorationTarget> targets_;
+  static constexpr size_t kMaxTargets = 400;
+};
+
+}  // namespace rescue

@@ -1,0 +1,50 @@
+#pragma once
+// Frontiers for autonomous exploration: where the known walkable surface of a traversability
+// map meets ground the camera has not seen, clustered, and for each cluster the free cell the
+// robot should drive to so that its camera sees the cluster, with the path cost to get there.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mapping/traversability.hpp"
+
+namespace rescue {
+
+struct FrontierParams {
+  int min_cluster_cells = 4;  // smaller clusters are noise (a lone unseen cell in the floor)
+  // The robot looks at a frontier from this far (m): the camera sees nothing nearer than
+  // 0.8 m, and depth past 2 m is too coarse to settle a floor cell's height.
+  double view_min_m = 0.9;
+  double view_max_m = 1.6;
+  // A cluster's gain is its size in cells up to this many (a long frontier along an open
+  // hall is not worth a long drive more than a room's doorway).
+  int gain_cap_cells = 40;
+  double cost_offset_m = 1.0;  // score = gain / (path_m + cost_offset_m)
+};
+
+struct FrontierCluster {
+  std::vector<size_t> cells;     // frontier cells (map cell indices)
+  Eigen::Vector2d centroid_m;    // world x, y
+  size_t goal_cell = SIZE_MAX;   // the free cell to view it from; SIZE_MAX: none reachable
+  Eigen::Vector2d look_at_m;     // the frontier cell the goal was chosen for
+  double path_m = 0.0;           // path length from the robot to the goal cell
+  double score = 0.0;
+};
+
+// Frontier cells: walkable cells (floor, inclined or flat ramp) with an unknown 4-neighbour;
+// clustered 8-connected, clusters under min_cluster_cells dropped. Cells where `ignore` is set
+// (if given, one flag per cell) are left out.
+std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
+                                            const FrontierParams& params,
+                                            const std::vector<std::uint8_t>* ignore = nullptr);
+
+// For each cluster, the reachable free cell, level round and not on an inclined ramp (the
+// robot turns there to look), between view_min_m and view_max_m of one of its
+// cells with the shortest path (`distance_m` from TraversabilityMap::distances_from), its path
+// length and score; then sorts the clusters best first (unreachable ones last, score 0).
+void score_frontiers(const TraversabilityMap& map, const std::vector<double>& distance_m,
+                     const FrontierParams& params, std::vector<FrontierCluster>& clusters);
+
+}  // namespace rescue

@@ -1,0 +1,192 @@
+// Exploration: frontier extraction and scoring on hand-built maps, and the explorer driving a
+// unicycle through a room it sees with a simple camera model (the real mission: the
+// exploration scenarios).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "app/explorer.hpp"
+#include "mapping/frontiers.hpp"
+
+namespace rescue {
+namespace {
+
+CellSpec room_spec(int nx, int ny) {
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(nx, ny);
+  return spec;
+}
+
+TraversabilityMap map_of(const CellSpec& spec, const std::vector<CellKind>& kind) {
+  return TraversabilityMap(spec, kind, std::vector<float>(spec.cell_count(), 0.0f),
+                           TraversabilityParams{});
+}
+
+TEST(Frontiers, TheEdgeOfTheSeenFloorIsOneClusterWithAGoalInView) {
+  // 6 x 3 m: floor seen for x < 3 m, unknown beyond.
+  const CellSpec spec = room_spec(60, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 30; ++x) kind[size_t(y) * 60 + size_t(x)] = CellKind::floor;
+  const TraversabilityMap map = map_of(spec, kind);
+  std::vector<FrontierCluster> clusters = find_frontiers(map, FrontierParams{});
+  ASSERT_EQ(clusters.size(), 1u);
+  EXPECT_EQ(clusters[0].cells.size(), 30u);  // the column x = 29
+  EXPECT_NEAR(clusters[0].centroid_m.x(), 2.95, 1e-9);
+  const Eigen::Vector2d robot(0.5, 1.5);
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of(robot))});
+  score_frontiers(map, dist, FrontierParams{}, clusters);
+  const FrontierCluster& c = clusters[0];
+  ASSERT_NE(c.goal_cell, SIZE_MAX);
+  const Eigen::Vector2d goal = map.centre_of({int(c.goal_cell % 60), int(c.goal_cell / 60)});
+  const double range = (goal - c.look_at_m).norm();
+  EXPECT_GE(range, FrontierParams{}.view_min_m - 1e-9);
+  EXPECT_LE(range, FrontierParams{}.view_max_m + 1e-9);
+  // The nearest such cell: view_max_m (1.6 m) short of the frontier along x, so about
+  // 2.95 - 1.6 - 0.5 = 0.85 m from the robot (a cell either way).
+  EXPECT_NEAR(c.path_m, 0.85, 0.1);
+  EXPECT_GT(c.score, 0.0);
+}
+
+TEST(Frontiers, SmallAndIgnoredAndHiddenFrontiersAreLeftOut) {
+  const CellSpec spec = room_spec(60, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  // Two unknown cells in the floor: a frontier of 8 cells round them, kept; with min 9 it is
+  // noise.
+  kind[size_t(15) * 60 + 10] = kind[size_t(15) * 60 + 11] = CellKind::unknown;
+  const TraversabilityMap small = map_of(spec, kind);
+  EXPECT_EQ(find_frontiers(small, FrontierParams{}).size(), 1u);
+  FrontierParams strict;
+  strict.min_cluster_cells = 7;
+  EXPECT_EQ(find_frontiers(small, strict).size(), 0u);
+  std::vector<std::uint8_t> ignore(spec.cell_count(), 1);
+  EXPECT_EQ(find_frontiers(small, FrontierParams{}, &ignore).size(), 0u);
+  // A frontier whose only viewpoints lie behind a wall gets no goal: the wall at x = 3 splits
+  // the room, the robot is left of it, the unknown patch is right beside the wall's far side.
+  std::vector<CellKind> walled(spec.cell_count(), CellKind::floor);
+  for (int y = 0; y < 30; ++y) walled[size_t(y) * 60 + 30] = CellKind::obstacle;
+  for (int y = 10; y < 20; ++y)
+    for (int x = 31; x < 33; ++x) walled[size_t(y) * 60 + size_t(x)] = CellKind::unknown;
+  const TraversabilityMap split = map_of(spec, walled);
+  std::vector<FrontierCluster> clusters = find_frontiers(split, FrontierParams{});
+  ASSERT_EQ(clusters.size(), 1u);
+  const std::vector<double> dist = split.distances_from({split.index(split.cell_of({0.5, 1.5}))});
+  score_frontiers(split, dist, FrontierParams{}, clusters);
+  EXPECT_EQ(clusters[0].goal_cell, SIZE_MAX);
+  EXPECT_EQ(clusters[0].score, 0.0);
+}
+
+// A room with a wall stub; a unicycle robot; a camera that reveals the true cells between 0.8
+// and 3.5 m within +-29 degrees of its heading that no obstacle cell hides.
+struct FakeWorld {
+  CellSpec spec = room_spec(60, 40);  // 6 x 4 m
+  std::vector<CellKind> truth, known;
+  Pose2 pose{0.6, 0.6, 1.57};
+  bool can_move = true;
+  std::vector<Eigen::Vector3d> track;
+
+  explicit FakeWorld(bool enclosed = false) {
+    truth.assign(spec.cell_count(), CellKind::floor);
+    for (int y = 0; y < 40; ++y) {
+      for (int x = 0; x < 60; ++x) {
+        const bool border = x == 0 || y == 0 || x == 59 || y == 39;
+        const bool stub = x == 30 && y < 24;
+        const bool box = enclosed && (x == 14 || y == 14) && x <= 14 && y <= 14;
+        if (border || stub || box) truth[size_t(y) * 60 + size_t(x)] = CellKind::obstacle;
+      }
+    }
+    known.assign(spec.cell_count(), CellKind::unknown);
+  }
+  const TraversabilityMap truth_map() const { return map_of(spec, truth); }
+  void look() {
+    const TraversabilityMap t = truth_map();
+    const Eigen::Vector2d c(pose.x_m, pose.y_m);
+    for (size_t i = 0; i < spec.cell_count(); ++i) {
+      const Eigen::Vector2d q = t.centre_of({int(i % 60), int(i / 60)});
+      const Eigen::Vector2d d = q - c;
+      const double r = d.norm();
+      if (r < 0.8 || r > 3.5) continue;
+      if (std::abs(wrap_angle_rad(std::atan2(d.y(), d.x()) - pose.yaw_rad)) > deg_to_rad(29)) {
+        continue;
+      }
+      bool hidden = false;
+      for (int s = 1; s < int(r / 0.05) && !hidden; ++s) {
+        const Eigen::Vector2i cell = t.cell_of(c + d * (s * 0.05 / r));
+        hidden = t.index(cell) != i && truth[t.index(cell)] == CellKind::obstacle;
+      }
+      if (!hidden) known[i] = truth[i];
+    }
+  }
+  TraversabilityMap map() const {
+    TraversabilityMap m = map_of(spec, known);
+    m.mark_driven(track, 0.25);
+    m.assume_floor_round({0.6, 0.6, 0.0}, ExplorationOptions{}.start_radius_m);
+    return m;
+  }
+  // Runs the explorer for up to `seconds`; returns the simulated time it took.
+  double run(Explorer& explorer, double seconds) {
+    const double dt = 1.0 / 30.0;
+    int tick = 0;
+    double t = 0;
+    for (; t < seconds && !explorer.done(); t += dt, ++tick) {
+      if (tick % 10 == 0) look();
+      track.emplace_back(pose.x_m, pose.y_m, 0.0);
+      const Twist u = explorer.update(pose, t);
+      if (!can_move) continue;
+      pose.yaw_rad = wrap_angle_rad(pose.yaw_rad + u.omega_radps * dt);
+      pose.x_m += u.v_mps * std::cos(pose.yaw_rad) * dt;
+      pose.y_m += u.v_mps * std::sin(pose.yaw_rad) * dt;
+    }
+    return t;
+  }
+  // The share of the cells the robot's centre can truly reach that the map has seen.
+  double coverage() const {
+    const TraversabilityMap t = truth_map();
+    const std::vector<std::uint8_t> reach = t.reachable_from({0.6, 0.6});
+    size_t n = 0, seen = 0;
+    for (size_t i = 0; i < reach.size(); ++i) {
+      if (!reach[i]) continue;
+      ++n;
+      seen += known[i] == CellKind::floor;
+    }
+    return n ? double(seen) / double(n) : 0.0;
+  }
+};
+
+TEST(Explorer, SeesTheWholeRoomAndEndsWhenNoFrontierIsLeft) {
+  FakeWorld world;
+  Explorer explorer(ControllerParams{}, ExplorationOptions{},
+                    [&](bool) { return world.map(); });
+  const double t = world.run(explorer, 900.0);
+  ASSERT_TRUE(explorer.done()) << "still exploring after " << t << " s";
+  EXPECT_EQ(explorer.end_reason(), "explored") << explorer.report().dump(2);
+  // Everything but cells the camera's 0.8 m blind range and the wall stub's shadow can hide
+  // from every viewpoint the explorer chose; measured 0.99.
+  EXPECT_GE(world.coverage(), 0.95) << explorer.report().dump(2);
+  EXPECT_GT(explorer.frontiers_visited(), 1);
+  EXPECT_LT(t, 300.0);  // the small arena's target: the room is the same size
+}
+
+TEST(Explorer, AnEnclosedStartEndsWithThatReason) {
+  FakeWorld world(true);  // walls round the start, 1.4 m a side
+  Explorer explorer(ControllerParams{}, ExplorationOptions{},
+                    [&](bool) { return world.map(); });
+  world.run(explorer, 300.0);
+  ASSERT_TRUE(explorer.done());
+  EXPECT_EQ(explorer.end_reason(), "start_enclosed") << explorer.report().dump(2);
+}
+
+TEST(Explorer, ARobotThatCannotMoveEndsWithThatReason) {
+  FakeWorld world;
+  world.can_move = false;
+  Explorer explorer(ControllerParams{}, ExplorationOptions{},
+                    [&](bool) { return world.map(); });
+  const double t = world.run(explorer, 300.0);
+  ASSERT_TRUE(explorer.done());
+  EXPECT_EQ(explorer.end_reason(), "robot_cannot_move");
+  EXPECT_LE(t, ExplorationOptions{}.no_motion_s + 1.0);
+}
+
+}  // namespace
+}  // namespace rescue
