@@ -38,10 +38,30 @@ std::vector<size_t> Explorer::source_cells(const Eigen::Vector2d& p) const {
   return {map_->index(map_->cell_of(q))};
 }
 
-bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
-  const Eigen::Vector2d p(pose.x_m, pose.y_m);
+void Explorer::refresh_map(bool final_check) {
   map_ = maps_(final_check);
   ++refreshes_;
+  for (const Eigen::Vector2d& b : bumped_m_) map_->mark_obstacle(b, options_.reflex_block_m);
+}
+
+std::vector<size_t> Explorer::free_cells_round(const Eigen::Vector2d& p) const {
+  const int r = int(std::ceil(options_.escape_radius_m / map_->spec().resolution_m));
+  const Eigen::Vector2i c = map_->cell_of(p);
+  std::vector<size_t> cells;
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
+      if (dx * dx + dy * dy <= r * r && map_->contains(q) && map_->free(map_->index(q))) {
+        cells.push_back(map_->index(q));
+      }
+    }
+  }
+  return cells;
+}
+
+bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
+  const Eigen::Vector2d p(pose.x_m, pose.y_m);
+  refresh_map(final_check);
   ignore_.resize(map_->spec().cell_count(), 0);
   clusters_ = find_frontiers(*map_, options_.frontiers, &ignore_);
   const std::vector<size_t> sources = source_cells(p);
@@ -50,10 +70,23 @@ bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
     return false;
   }
   std::vector<size_t> previous;
-  const std::vector<double> dist = map_->distances_from(sources, &previous);
+  std::vector<double> dist = map_->distances_from(sources, &previous);
   const double cell_m2 = map_->spec().resolution_m * map_->spec().resolution_m;
-  reachable_area_m2_ =
-      cell_m2 * double(std::count_if(dist.begin(), dist.end(), [](double d) { return std::isfinite(d); }));
+  const auto area = [&] {
+    return cell_m2 * double(std::count_if(dist.begin(), dist.end(),
+                                          [](double d) { return std::isfinite(d); }));
+  };
+  reachable_area_m2_ = area();
+  if (reachable_area_m2_ < options_.enclosed_area_m2) {
+    // Boxed in by the map's margins (noise beside a wall, a drop's inflated edge) where the
+    // robot stands: plan from the free cells round it as well.
+    const std::vector<size_t> round = free_cells_round(p);
+    if (round.size() > sources.size()) {
+      dist = map_->distances_from(round, &previous);
+      reachable_area_m2_ = area();
+      ++escapes_;
+    }
+  }
   score_frontiers(*map_, dist, options_.frontiers, clusters_);
   const int r = int(std::ceil(options_.give_up_radius_m / map_->spec().resolution_m));
   for (const FrontierCluster& c : clusters_) {
@@ -100,14 +133,29 @@ bool Explorer::plan_path(const Eigen::Vector2d& p) {
   if (goal_cell_ >= map_->spec().cell_count() || !map_->free(goal_cell_)) return false;
   std::vector<std::uint8_t> target(map_->spec().cell_count(), 0);
   target[goal_cell_] = 1;
-  const std::vector<size_t> cells = map_->path_between(source_cells(p), target);
+  std::vector<size_t> cells = map_->path_between(source_cells(p), target);
+  if (cells.empty()) {
+    // Boxed in by the map's margins where it stands: from the free cells round it.
+    cells = map_->path_between(free_cells_round(p), target);
+  }
   if (cells.empty()) return false;
   path_m_.clear();
   const int nx = map_->spec().dims.x();
-  for (const size_t i : cells) path_m_.push_back(map_->centre_of({int(i % size_t(nx)), int(i / size_t(nx))}));
+  for (const size_t i : cells)
+    path_m_.push_back(map_->centre_of({int(i % size_t(nx)), int(i / size_t(nx))}));
   path_next_ = 0;
   ++replans_;
   return true;
+}
+
+bool Explorer::second_pass(const Pose2& pose, double t_s) {
+  // Once, at the end: the frontiers given up, from where the robot is now (a frontier no goal
+  // could clear then may be seen from a way opened since).
+  if (second_pass_ || (looked_.empty() && given_up_ == 0)) return false;
+  second_pass_ = true;
+  looked_.clear();
+  std::fill(ignore_.begin(), ignore_.end(), 0);
+  return choose_target(pose, t_s, false);
 }
 
 void Explorer::next_waypoint(const Eigen::Vector2d& p) {
@@ -168,17 +216,36 @@ Twist Explorer::drive_to(const Pose2& pose, const Eigen::Vector2d& target) const
   Twist twist;
   twist.omega_radps = RouteFollower::turn_rate(controller_, error);
   if (std::abs(error) <= deg_to_rad(controller_.turn_in_place_above_deg)) {
-    const bool on_ramp =
-        map_ && map_->kind_at({pose.x_m, pose.y_m}) == CellKind::inclined_ramp;
-    twist.v_mps = on_ramp ? std::min(options_.ramp_speed_mps, controller_.speed_mps)
-                          : controller_.speed_mps;
+    const bool on_ramp = map_ && map_->kind_at({pose.x_m, pose.y_m}) == CellKind::inclined_ramp;
+    twist.v_mps =
+        on_ramp ? std::min(options_.ramp_speed_mps, controller_.speed_mps) : controller_.speed_mps;
   }
   return twist;
 }
 
-Twist Explorer::update(const Pose2& pose, double t_s) {
+Twist Explorer::fail_and_back_off(double t_s) {
+  if (++failures_ > options_.max_failures) {
+    finish("stuck");
+    return Twist{};
+  }
+  state_ = State::backoff;
+  until_s_ = t_s + options_.backoff_s;
+  return Twist{-options_.backoff_speed_mps, 0.0};
+}
+
+Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double roll_rad) {
   const Eigen::Vector2d p(pose.x_m, pose.y_m);
   Twist twist;
+  if (state_ != State::done && state_ != State::backoff &&
+      (std::abs(pitch_rad) > deg_to_rad(options_.max_pitch_deg) ||
+       std::abs(roll_rad) > deg_to_rad(options_.max_roll_deg))) {
+    // Tilting where the map said flat: back off, and keep clear of the spot ahead.
+    ++reflexes_;
+    bumped_m_.push_back(p + 0.5 * Eigen::Vector2d(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad)));
+    give_up_target("tilted");
+    still_since_s_ = -1.0;
+    return fail_and_back_off(t_s);
+  }
   switch (state_) {
     case State::done:
       return Twist{};
@@ -197,16 +264,21 @@ Twist Explorer::update(const Pose2& pose, double t_s) {
       twist.omega_radps = controller_.max_turn_rate_radps;
       break;
     case State::plan:
-      if (!choose_target(pose, t_s, false) && !choose_target(pose, t_s, true)) {
+      if (!choose_target(pose, t_s, false) && !choose_target(pose, t_s, true) &&
+          !second_pass(pose, t_s)) {
         // Enclosed: little free floor is reachable from where the robot started.
         const std::vector<size_t> from_start = source_cells(start_m_);
         const std::vector<double> dist =
             from_start.empty() ? std::vector<double>{} : map_->distances_from(from_start);
         const double cell_m2 = map_->spec().resolution_m * map_->spec().resolution_m;
-        start_area_m2_ = cell_m2 * double(std::count_if(dist.begin(), dist.end(), [](double d) {
-                           return std::isfinite(d);
-                         }));
+        start_area_m2_ = cell_m2 * double(std::count_if(dist.begin(), dist.end(),
+                                                        [](double d) { return std::isfinite(d); }));
         const bool enclosed = start_area_m2_ < options_.enclosed_area_m2;
+        if (!enclosed && reachable_area_m2_ < options_.enclosed_area_m2) {
+          // Boxed in where it stands while the start is open: back off and look again.
+          twist = fail_and_back_off(t_s);
+          break;
+        }
         finish(enclosed ? "start_enclosed" : "explored");
         return Twist{};
       }
@@ -216,8 +288,7 @@ Twist Explorer::update(const Pose2& pose, double t_s) {
     case State::drive: {
       if (t_s >= next_refresh_s_) {
         next_refresh_s_ = t_s + options_.replan_every_s;
-        map_ = maps_(false);
-        ++refreshes_;
+        refresh_map(false);
         clusters_ = find_frontiers(*map_, options_.frontiers, &ignore_);
         if (!target_still_open()) {
           // Seen on the way: on to the next one.
@@ -240,13 +311,7 @@ Twist Explorer::update(const Pose2& pose, double t_s) {
       if ((waypoint_m_ - p).norm() <= controller_.waypoint_tolerance_m) next_waypoint(p);
       if (t_s - leg_start_s_ > leg_budget_s_) {
         give_up_target("stuck");
-        if (++failures_ > options_.max_failures) {
-          finish("stuck");
-          return Twist{};
-        }
-        state_ = State::backoff;
-        until_s_ = t_s + options_.backoff_s;
-        twist.v_mps = -options_.backoff_speed_mps;
+        twist = fail_and_back_off(t_s);
         break;
       }
       twist = drive_to(pose, waypoint_m_);
@@ -316,6 +381,9 @@ nlohmann::json Explorer::report() const {
           {"frontier_clusters_left", clusters_.size()},
           {"reachable_area_m2", reachable_area_m2_},
           {"start_reachable_area_m2", start_area_m2_},
+          {"escapes", escapes_},
+          {"second_pass", second_pass_},
+          {"tilt_reflexes", reflexes_},
           {"targets", targets}};
 }
 

@@ -35,9 +35,12 @@ struct ExplorationOptions {
   double slack_s = 15.0;  // a leg not done in slack_s plus twice its length at speed is stuck
   double backoff_s = 2.0;
   double backoff_speed_mps = 0.1;
-  int max_attempts = 2;           // a frontier looked at this often and still open is given up
+  int max_attempts = 1;           // a frontier looked at this often and still open is given up
   double give_up_radius_m = 0.5;  // frontier cells this near a given-up one are left out
-  int max_failures = 8;           // targets given up in a row before exploration ends stuck
+  // Boxed in where it stands (less than enclosed_area_m2 reachable), the robot plans from
+  // every free cell within this as well.
+  double escape_radius_m = 0.6;
+  int max_failures = 8;  // targets given up in a row before exploration ends stuck
   // With no frontier left and less free floor than this reachable from where the robot
   // started, the start is enclosed (m^2).
   double enclosed_area_m2 = 2.0;
@@ -45,6 +48,12 @@ struct ExplorationOptions {
   // cannot move.
   double no_motion_s = 15.0;
   double no_motion_m = 0.05;
+  // The tilt reflex: pitched more than this (a wheel climbing a wall the map does not hold;
+  // the arenas' ramps are at most 20 deg) or rolled more than max_roll_deg (one side over a
+  // ramp's edge), the robot backs off and keeps clear of the spot ahead of it.
+  double max_pitch_deg = 25.0;
+  double max_roll_deg = 12.0;
+  double reflex_block_m = 0.3;  // radius of the spot kept clear, centred half a metre ahead
   FrontierParams frontiers;
 };
 
@@ -65,8 +74,9 @@ class Explorer {
   using MapSource = std::function<TraversabilityMap(bool final_check)>;
   Explorer(const ControllerParams& controller, const ExplorationOptions& options, MapSource maps);
 
-  // The command for the controller tick at `pose` (the pose the robot steers by).
-  Twist update(const Pose2& pose, double sim_time_s);
+  // The command for the controller tick at `pose` (the pose the robot steers by) and the
+  // chassis attitude the IMU reads (rad).
+  Twist update(const Pose2& pose, double sim_time_s, double pitch_rad = 0.0, double roll_rad = 0.0);
   bool done() const { return state_ == State::done; }
   // explored (no reachable frontier left), start_enclosed, robot_cannot_move, stuck; empty
   // while it runs.
@@ -78,16 +88,23 @@ class Explorer {
  private:
   enum class State { spin, plan, drive, look, hold, backoff, done };
   void finish(const std::string& reason);
+  void refresh_map(bool final_check);  // the map from the source, with the bumped spots
   // Rebuilds the map; picks the best reachable frontier and its path (false: none).
   bool choose_target(const Pose2& pose, double t_s, bool final_check);
   // The shortest path from the robot to goal_cell_ on the current map, as points (false: none).
   bool plan_path(const Eigen::Vector2d& p);
+  // Out of frontiers the first time: forgets the given-up ones and chooses again (false: none).
+  bool second_pass(const Pose2& pose, double t_s);
   void next_waypoint(const Eigen::Vector2d& p);
   void give_up_target(const std::string& outcome);
+  // One more failure in a row: backing off (its command), or the end (stuck) past max_failures.
+  Twist fail_and_back_off(double t_s);
   void count_attempt();  // one more look at (or failed drive to) the current frontier
   bool target_still_open() const;
   Twist drive_to(const Pose2& pose, const Eigen::Vector2d& target) const;
   std::vector<size_t> source_cells(const Eigen::Vector2d& p) const;
+  // The free cells within escape_radius_m of p (a robot boxed in by the map's margins).
+  std::vector<size_t> free_cells_round(const Eigen::Vector2d& p) const;
 
   ControllerParams controller_;
   ExplorationOptions options_;
@@ -100,6 +117,8 @@ class Explorer {
     int times;
   };
   std::vector<Looked> looked_;
+  std::vector<Eigen::Vector2d> bumped_m_;  // spots the tilt reflex keeps clear
+  int reflexes_ = 0;
   State state_ = State::spin;
   std::string end_reason_;
   // The current target.
@@ -112,10 +131,12 @@ class Explorer {
   // The spin: yaw turned so far, and the yaw at the last tick.
   double spun_rad_ = 0.0, last_yaw_rad_ = 0.0;
   bool spin_started_ = false;
+  bool second_pass_ = false;
   // The motion watchdog: where the robot was when it last moved, and how long since.
   Pose2 still_pose_;
   double still_since_s_ = -1.0;
-  int failures_ = 0, visited_ = 0, selected_ = 0, given_up_ = 0, refreshes_ = 0, replans_ = 0;
+  int escapes_ = 0, failures_ = 0, visited_ = 0, selected_ = 0, given_up_ = 0, refreshes_ = 0,
+      replans_ = 0;
   double reachable_area_m2_ = 0.0;  // free floor reachable from the robot at the last plan
   double start_area_m2_ = 0.0;      // and from its start, when it ended for want of frontiers
   Eigen::Vector2d start_m_ = Eigen::Vector2d::Zero();

@@ -228,10 +228,10 @@ MissionResult run_mission(const MissionOptions& options) {
   if (!options.depth_noise) robot.camera.noise.enabled = false;
   const bool explore = options.explore || arena.route_m.empty();
   if (explore && !(options.metric_map && options.semantic_map)) {
-    throw ConfigError(std::string(arena.route_m.empty() ? "arena " + arena.name + " has no route"
-                                                        : "--explore") +
-                      ": exploration plans on the metric and semantic maps; turn them on (or "
-                      "give the arena a route)");
+    throw ConfigError(
+        std::string(arena.route_m.empty() ? "arena " + arena.name + " has no route" : "--explore") +
+        ": exploration plans on the metric and semantic maps; turn them on (or "
+        "give the arena a route)");
   }
   SimulationOptions sim_options;
   sim_options.seed = options.seed;
@@ -419,7 +419,7 @@ MissionResult run_mission(const MissionOptions& options) {
       victims->observe(frame, k, T_world_camera);
     }
     if (viewing() && every(frame.index, video_every)) add_view_frame(frame, detected);
-      if (pictures && next_step < 4 && drive_share() * 4 >= double(next_step)) {
+    if (pictures && next_step < 4 && drive_share() * 4 >= double(next_step)) {
       const ModuleTiming::Scope timed(timing, "pictures");
       map_steps.emplace_back(int(25 * next_step),
                              render_picture(voxel_map_mesh(mapper->grid(), nullptr), arena.size_m,
@@ -427,16 +427,19 @@ MissionResult run_mission(const MissionOptions& options) {
       ++next_step;
     }
     if (progress.due()) {
-      progress.show(progress_text(explore ? "exploring" : "mapping", frame.time_s, ms_since(wall_start) / 1000.0,
-                                  mapper.get(), nodes_so_far, victims.get()));
+      progress.show(progress_text(explore ? "exploring" : "mapping", frame.time_s,
+                                  ms_since(wall_start) / 1000.0, mapper.get(), nodes_so_far,
+                                  victims.get()));
     }
   });
   // Exploration drives the mapping phase in the route's place.
   std::unique_ptr<Explorer> explorer;
   if (explore) {
     const Eigen::Vector3d start_ground = ground_point();
+    std::optional<std::vector<size_t>> start_floor;
     explorer = std::make_unique<Explorer>(
-        robot.controller, options.exploration, [&](bool final_check) {
+        robot.controller, options.exploration,
+        [&, start_ground, start_floor](bool final_check) mutable {
           const ModuleTiming::Scope timed(timing, "exploration");
           // Before ending for want of frontiers, every point gets its class.
           if (final_check) {
@@ -452,15 +455,22 @@ MissionResult run_mission(const MissionOptions& options) {
           // What the camera has seen, before what the robot assumes.
           record_coverage(map, sim.loop().sim_time_s(), sim.distance_m());
           map.mark_driven(track, options.topology.track_radius_m);
-          map.assume_floor_round(start_ground, options.exploration.start_radius_m);
+          // The ground round the start, as the first look round (the first map) shows it.
+          if (!start_floor) {
+            start_floor = map.floor_round(start_ground, options.exploration.start_radius_m);
+          }
+          map.assume_floor(*start_floor, start_ground.z());
           return map;
         });
-    sim.set_driver([&](const Pose2& pose, double t_s) { return explorer->update(pose, t_s); },
-                   [&] { return explorer->done(); });
+    sim.set_driver(
+        [&](const Pose2& pose, double t_s) {
+          return explorer->update(pose, t_s, sim.robot().pitch_rad(), sim.robot().roll_rad());
+        },
+        [&] { return explorer->done(); });
   }
-  const double exploration_budget_s =
-      options.exploration.budget_s > 0 ? options.exploration.budget_s
-                                       : 300.0 + 2.0 * arena.size_m.x() * arena.size_m.y();
+  const double exploration_budget_s = options.exploration.budget_s > 0
+                                          ? options.exploration.budget_s
+                                          : 300.0 + 2.0 * arena.size_m.x() * arena.size_m.y();
   const double budget_s = options.max_sim_time_s > 0 ? options.max_sim_time_s
                           : explore                  ? exploration_budget_s
                                                      : sim.route_time_budget_s();
@@ -472,12 +482,15 @@ MissionResult run_mission(const MissionOptions& options) {
   // Why the mapping drive ended, in the report's words.
   std::string mapping_stop(stop_reason_name(result.stop_reason));
   if (explore) {
+    // --max-sim-time caps the whole run (timed_out, no navigation); the exploration's own
+    // budget ends the exploration only (time_budget).
+    const bool own_budget = options.max_sim_time_s <= 0;
     mapping_stop = result.stop_reason == StopReason::driver_done ? explorer->end_reason()
-                   : result.stop_reason == StopReason::timed_out ? "time_budget"
-                                                                 : mapping_stop;
+                   : result.stop_reason == StopReason::timed_out && own_budget ? "time_budget"
+                                                                               : mapping_stop;
   }
-  result.mapping_complete = explore ? mapping_stop == "explored"
-                                    : result.stop_reason == StopReason::route_completed;
+  result.mapping_complete =
+      explore ? mapping_stop == "explored" : result.stop_reason == StopReason::route_completed;
   // Navigation follows a finished drive, and an exploration that ran out of time.
   const bool mapped = result.mapping_complete || (explore && mapping_stop == "time_budget");
 
@@ -630,10 +643,13 @@ MissionResult run_mission(const MissionOptions& options) {
       std::vector<std::uint8_t> filled =
           classes.empty() ? semantic->voxel_classes(mapper->grid()) : classes;
       fill_unclassified(mapper->grid(), filled);
-      const TraversabilityMap seen = TraversabilityMap::from_maps(mapper->grid(), filled,
-                                                                  options.topology.traversability);
+      const TraversabilityMap seen =
+          TraversabilityMap::from_maps(mapper->grid(), filled, options.topology.traversability);
+      size_t unknown = 0, obstacle = 0;
+      reachable->missing(seen, unknown, obstacle);
       r["coverage"] = {{"reachable_floor_m2", reachable->area_m2()},
                        {"observed_share", reachable->observed_share(seen)},
+                       {"missing_cells", {{"unknown", unknown}, {"obstacle", obstacle}}},
                        {"mapping_distance_m", mapping_distance_m},
                        {"mapping_time_s", mapping_sim_s}};
       if (explore) record_coverage(seen, mapping_sim_s, mapping_distance_m);
@@ -740,46 +756,17 @@ MissionResult run_mission(const MissionOptions& options) {
 }
 
 const std::vector<std::string>& report_fields() {
-  static const std::vector<std::string> fields = {"arena",
-                                                  "arena_file",
-                                                  "robot_file",
-                                                  "seed",
-                                                  "sim_time_s",
-                                                  "frames",
-                                                  "frames_rendered",
-                                                  "distance_m",
-                                                  "route_completed",
-                                                  "stop_reason",
-                                                  "mapping_drive",
-                                                  "waypoints_reached",
-                                                  "waypoints",
-                                                  "final_pose",
-                                                  "steered_by",
-                                                  "depth_noise",
-                                                  "mapped_by",
-                                                  "odometry",
-                                                  "rates_hz",
-                                                  "victims_in_view",
-                                                  "metric_map",
-                                                  "semantic",
-                                                  "victims",
-                                                  "topology",
-                                                  "navigation",
-                                                  "coverage",
-                                                  "exploration",
-                                                  "pose_hash",
-                                                  "determinism",
-                                                  "faults",
-                                                  "interrupted",
-                                                  "interrupt",
-                                                  "peak_memory_mb",
-                                                  "renderer",
-                                                  "wall_time_s",
-                                                  "real_time_factor",
-                                                  "timing",
-                                                  "scenario",
-                                                  "video",
-                                                  "window"};
+  static const std::vector<std::string> fields = {
+      "arena",           "arena_file",  "robot_file",      "seed",
+      "sim_time_s",      "frames",      "frames_rendered", "distance_m",
+      "route_completed", "stop_reason", "mapping_drive",   "waypoints_reached",
+      "waypoints",       "final_pose",  "steered_by",      "depth_noise",
+      "mapped_by",       "odometry",    "rates_hz",        "victims_in_view",
+      "metric_map",      "semantic",    "victims",         "topology",
+      "navigation",      "coverage",    "exploration",     "pose_hash",
+      "determinism",     "faults",      "interrupted",     "interrupt",
+      "peak_memory_mb",  "renderer",    "wall_time_s",     "real_time_factor",
+      "timing",          "scenario",    "video",           "window"};
   return fields;
 }
 

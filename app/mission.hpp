@@ -69,7 +69,7 @@ struct MissionResult {
   // The mapping drive did its job: the route driven to its end, or the exploration out of
   // frontiers (not out of time, not enclosed or stuck).
   bool mapping_complete = false;
-  bool navigated = false;                        // the navigation phase ran
+  bool navigated = false;  // the navigation phase ran
   bool goal_reached = false;
   // SIGINT or SIGTERM stopped it (install_interrupt_handlers): what was finished is written,
   // the pictures are not, and the report says `interrupted`.

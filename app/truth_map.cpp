@@ -154,6 +154,15 @@ ReachableFloor::ReachableFloor(const ArenaModel& model, const CellSpec& spec,
   }
 }
 
+void ReachableFloor::missing(const TraversabilityMap& map, size_t& unknown,
+                             size_t& obstacle) const {
+  unknown = obstacle = 0;
+  for (const size_t i : cells_) {
+    unknown += map.kind(i) == CellKind::unknown;
+    obstacle += map.kind(i) == CellKind::obstacle;
+  }
+}
+
 double ReachableFloor::observed_share(const TraversabilityMap& map) const {
   if (cells_.empty()) return 0.0;
   size_t seen = 0;

@@ -28,6 +28,8 @@ class ReachableFloor {
   double area_m2() const { return double(cells_.size()) * resolution_m_ * resolution_m_; }
   // The share (0 to 1) of those cells where `map` (on the same cells) knows a walkable surface.
   double observed_share(const TraversabilityMap& map) const;
+  // Of the cells not observed, how many the map holds as unknown and as obstacles.
+  void missing(const TraversabilityMap& map, size_t& unknown, size_t& obstacle) const;
 
  private:
   std::vector<size_t> cells_;

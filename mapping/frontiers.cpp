@@ -14,7 +14,8 @@ bool walkable(CellKind k) {
 
 // True when no obstacle cell lies on the straight line between two cell centres (the camera
 // at a would see b, walls being the only thing the map knows to hide the ground).
-bool in_sight(const TraversabilityMap& map, const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) {
+bool in_sight(const TraversabilityMap& map, const Eigen::Vector2d& a_m,
+              const Eigen::Vector2d& b_m) {
   const double step = 0.5 * map.spec().resolution_m;
   const int n = std::max(1, int(std::ceil((b_m - a_m).norm() / step)));
   for (int s = 1; s < n; ++s) {
@@ -108,8 +109,8 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
         const size_t gi = map.index(g);
         // Not on an inclined ramp: the robot turns in place at its goal, and a gyro's yaw on
         // a slope drifts (about 4 % of each turn at 15.8 deg).
-        if (!(distance_m[gi] < best) || !map.free(gi) ||
-            map.kind(gi) == CellKind::inclined_ramp || !map.level_round(gi)) {
+        if (!(distance_m[gi] < best) || !map.free(gi) || map.kind(gi) == CellKind::inclined_ramp ||
+            !map.level_round(gi)) {
           continue;
         }
         if (!in_sight(map, map.centre_of(g), f_m)) continue;
@@ -120,11 +121,13 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
     }
     if (cluster.goal_cell == SIZE_MAX) continue;
     cluster.path_m = best;
-    const double gain = double(std::min<size_t>(cluster.cells.size(), size_t(params.gain_cap_cells)));
+    const double gain =
+        double(std::min<size_t>(cluster.cells.size(), size_t(params.gain_cap_cells)));
     cluster.score = gain / (best + params.cost_offset_m);
   }
-  std::stable_sort(clusters.begin(), clusters.end(),
-                   [](const FrontierCluster& a, const FrontierCluster& b) { return a.score > b.score; });
+  std::stable_sort(
+      clusters.begin(), clusters.end(),
+      [](const FrontierCluster& a, const FrontierCluster& b) { return a.score > b.score; });
 }
 
 }  // namespace rescue

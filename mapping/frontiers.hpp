@@ -13,7 +13,8 @@
 namespace rescue {
 
 struct FrontierParams {
-  int min_cluster_cells = 4;  // smaller clusters are noise (a lone unseen cell in the floor)
+  // Smaller clusters are noise or not worth a drive (a few unseen cells at a wall's foot).
+  int min_cluster_cells = 8;
   // The robot looks at a frontier from this far (m): the camera sees nothing nearer than
   // 0.8 m, and depth past 2 m is too coarse to settle a floor cell's height.
   double view_min_m = 0.9;
@@ -25,11 +26,11 @@ struct FrontierParams {
 };
 
 struct FrontierCluster {
-  std::vector<size_t> cells;     // frontier cells (map cell indices)
-  Eigen::Vector2d centroid_m;    // world x, y
-  size_t goal_cell = SIZE_MAX;   // the free cell to view it from; SIZE_MAX: none reachable
-  Eigen::Vector2d look_at_m;     // the frontier cell the goal was chosen for
-  double path_m = 0.0;           // path length from the robot to the goal cell
+  std::vector<size_t> cells;    // frontier cells (map cell indices)
+  Eigen::Vector2d centroid_m;   // world x, y
+  size_t goal_cell = SIZE_MAX;  // the free cell to view it from; SIZE_MAX: none reachable
+  Eigen::Vector2d look_at_m;    // the frontier cell the goal was chosen for
+  double path_m = 0.0;          // path length from the robot to the goal cell
   double score = 0.0;
 };
 

@@ -153,7 +153,8 @@ void TraversabilityMap::mark_driven(const std::vector<Eigen::Vector3d>& track_m,
   inflate();
 }
 
-void TraversabilityMap::assume_floor_round(const Eigen::Vector3d& p_m, double radius_m) {
+std::vector<size_t> TraversabilityMap::floor_round(const Eigen::Vector3d& p_m,
+                                                   double radius_m) const {
   const double step = 0.25 * spec_.resolution_m;
   const double reach = radius_m + 0.5;  // how far past the blind range a known cell may be
   std::vector<size_t> ray;
@@ -177,10 +178,26 @@ void TraversabilityMap::assume_floor_round(const Eigen::Vector3d& p_m, double ra
       if (!(walkable(kind_[i]) && r <= radius_m)) break;  // the driven track: look past it
     }
   }
+  std::vector<size_t> cells;
   for (size_t i = 0; i < marked.size(); ++i) {
-    if (!marked[i]) continue;
+    if (marked[i]) cells.push_back(i);
+  }
+  return cells;
+}
+
+void TraversabilityMap::assume_floor(const std::vector<size_t>& cells, double z_m) {
+  for (const size_t i : cells) {
+    if (i >= kind_.size() || kind_[i] != CellKind::unknown) continue;
     kind_[i] = CellKind::floor;
-    surface_z_[i] = float(p_m.z());
+    surface_z_[i] = float(z_m);
+  }
+  inflate();
+}
+
+void TraversabilityMap::mark_obstacle(const Eigen::Vector2d& p_m, double radius_m) {
+  const Eigen::Vector2i c = cell_of(p_m);
+  for (const Eigen::Vector2i& d : disc(radius_m / spec_.resolution_m)) {
+    if (contains(c + d)) kind_[index(c + d)] = CellKind::obstacle;
   }
   inflate();
 }

@@ -74,8 +74,16 @@ class TraversabilityMap {
   // and the ground's z): along each ray from p, unknown cells up to radius_m become floor at
   // p's height when the first known cell past them is walkable within a step of it (a ray
   // that meets an obstacle or nothing known stays unknown: a wall nearer than the blind
-  // range is not taken for floor).
-  void assume_floor_round(const Eigen::Vector3d& p_m, double radius_m);
+  // range is not taken for floor, as long as what lies past it is unseen).
+  // Returns those cells (the map is not changed): the robot's first look round settles them,
+  // later maps apply them with assume_floor (a cell seen from elsewhere later, past a wall
+  // inside the blind range, would otherwise open a way through it).
+  std::vector<size_t> floor_round(const Eigen::Vector3d& p_m, double radius_m) const;
+  // The unknown ones among `cells` become floor at height z_m.
+  void assume_floor(const std::vector<size_t>& cells, double z_m);
+  // Cells within radius_m of p (world x, y) become obstacles (something the robot ran into
+  // that the map does not hold).
+  void mark_obstacle(const Eigen::Vector2d& p_m, double radius_m);
 
   const CellSpec& spec() const { return spec_; }
   const TraversabilityParams& params() const { return params_; }

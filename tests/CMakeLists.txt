@@ -66,10 +66,15 @@ set(RESCUE_SCENARIO_CAP "")
 if(RESCUE_SANITIZE)
   set(RESCUE_SCENARIO_CAP --max-sim-time 40 --hashes-only)
 endif()
-foreach(name small_6x4 small_noisy_sensing fault_depth_noise_2x fault_dropped_frames
-             fault_odometry_drift fault_stuck_wheel fault_victim_glimpse)
+# Exploration (issue 9): the small arena explored, and two arenas it must refuse with a reason.
+foreach(scenario assets/scenarios/small_6x4 assets/scenarios/small_noisy_sensing
+                 assets/scenarios/fault_depth_noise_2x assets/scenarios/fault_dropped_frames
+                 assets/scenarios/fault_odometry_drift assets/scenarios/fault_stuck_wheel
+                 assets/scenarios/fault_victim_glimpse assets/scenarios/explore_small_6x4
+                 tests/exploration/explore_enclosed_start tests/exploration/explore_weak_motors)
+  get_filename_component(name ${scenario} NAME)
   add_test(NAME scenario_${name}
-           COMMAND $<TARGET_FILE:rescue> scenario ${PROJECT_SOURCE_DIR}/assets/scenarios/${name}.yaml
+           COMMAND $<TARGET_FILE:rescue> scenario ${PROJECT_SOURCE_DIR}/${scenario}.yaml
                    --golden ${RESCUE_GOLDEN} ${RESCUE_SCENARIO_CAP}
                    --out ${CMAKE_CURRENT_BINARY_DIR}/scenarios_out)
   set_tests_properties(scenario_${name} PROPERTIES TIMEOUT 900 ENVIRONMENT "${RESCUE_TEST_ENV}")

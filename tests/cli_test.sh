@@ -40,6 +40,11 @@ expect_exit 2 "a metric map over its memory budget" "$rescue" mission --resoluti
 grep -q "over the memory budget of 1024.0 MB" "$work/stderr" || fail "memory budget: $(cat "$work/stderr")"
 [[ ! -e "$work/out" ]] || fail "a refused map wrote output"
 
+expect_exit 2 "exploration without the semantic map" "$rescue" mission --explore --no-semantic --out "$work/out"
+grep -q -- "--explore: exploration plans on the metric and semantic maps" "$work/stderr" ||
+  fail "exploration error: $(cat "$work/stderr")"
+[[ ! -e "$work/out" ]] || fail "a refused exploration wrote output"
+
 expect_exit 2 "a missing segmentation weights file" "$rescue" mission --seg-model "$work/none.pt" --out "$work/out"
 grep -q "none.pt: no such weights file" "$work/stderr" || fail "weights error: $(cat "$work/stderr")"
 [[ ! -e "$work/out" ]] || fail "a mission without its weights wrote output"

@@ -36,13 +36,15 @@ TEST(Frontiers, TheEdgeOfTheSeenFloorIsOneClusterWithAGoalInView) {
   EXPECT_NEAR(clusters[0].centroid_m.x(), 2.95, 1e-9);
   const Eigen::Vector2d robot(0.5, 1.5);
   const std::vector<double> dist = map.distances_from({map.index(map.cell_of(robot))});
-  score_frontiers(map, dist, FrontierParams{}, clusters);
+  FrontierParams params;
+  params.view_max_m = 1.6;
+  score_frontiers(map, dist, params, clusters);
   const FrontierCluster& c = clusters[0];
   ASSERT_NE(c.goal_cell, SIZE_MAX);
   const Eigen::Vector2d goal = map.centre_of({int(c.goal_cell % 60), int(c.goal_cell / 60)});
   const double range = (goal - c.look_at_m).norm();
   EXPECT_GE(range, FrontierParams{}.view_min_m - 1e-9);
-  EXPECT_LE(range, FrontierParams{}.view_max_m + 1e-9);
+  EXPECT_LE(range, params.view_max_m + 1e-9);
   // The nearest such cell: view_max_m (1.6 m) short of the frontier along x, so about
   // 2.95 - 1.6 - 0.5 = 0.85 m from the robot (a cell either way).
   EXPECT_NEAR(c.path_m, 0.85, 0.1);
@@ -52,16 +54,18 @@ TEST(Frontiers, TheEdgeOfTheSeenFloorIsOneClusterWithAGoalInView) {
 TEST(Frontiers, SmallAndIgnoredAndHiddenFrontiersAreLeftOut) {
   const CellSpec spec = room_spec(60, 30);
   std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
-  // Two unknown cells in the floor: a frontier of 8 cells round them, kept; with min 9 it is
-  // noise.
+  // Two unknown cells in the floor: a frontier of the 6 cells beside them, kept with a
+  // minimum of 6; with 7 it is noise.
   kind[size_t(15) * 60 + 10] = kind[size_t(15) * 60 + 11] = CellKind::unknown;
   const TraversabilityMap small = map_of(spec, kind);
-  EXPECT_EQ(find_frontiers(small, FrontierParams{}).size(), 1u);
+  FrontierParams loose;
+  loose.min_cluster_cells = 6;
+  EXPECT_EQ(find_frontiers(small, loose).size(), 1u);
   FrontierParams strict;
   strict.min_cluster_cells = 7;
   EXPECT_EQ(find_frontiers(small, strict).size(), 0u);
   std::vector<std::uint8_t> ignore(spec.cell_count(), 1);
-  EXPECT_EQ(find_frontiers(small, FrontierParams{}, &ignore).size(), 0u);
+  EXPECT_EQ(find_frontiers(small, loose, &ignore).size(), 0u);
   // A frontier whose only viewpoints lie behind a wall gets no goal: the wall at x = 3 splits
   // the room, the robot is left of it, the unknown patch is right beside the wall's far side.
   std::vector<CellKind> walled(spec.cell_count(), CellKind::floor);
@@ -118,10 +122,13 @@ struct FakeWorld {
       if (!hidden) known[i] = truth[i];
     }
   }
-  TraversabilityMap map() const {
+  std::vector<size_t> start_floor;  // settled by the first map, as the mission does
+  TraversabilityMap map() {
     TraversabilityMap m = map_of(spec, known);
     m.mark_driven(track, 0.25);
-    m.assume_floor_round({0.6, 0.6, 0.0}, ExplorationOptions{}.start_radius_m);
+    if (start_floor.empty())
+      start_floor = m.floor_round({0.6, 0.6, 0.0}, ExplorationOptions{}.start_radius_m);
+    m.assume_floor(start_floor, 0.0);
     return m;
   }
   // Runs the explorer for up to `seconds`; returns the simulated time it took.
@@ -156,8 +163,7 @@ struct FakeWorld {
 
 TEST(Explorer, SeesTheWholeRoomAndEndsWhenNoFrontierIsLeft) {
   FakeWorld world;
-  Explorer explorer(ControllerParams{}, ExplorationOptions{},
-                    [&](bool) { return world.map(); });
+  Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return world.map(); });
   const double t = world.run(explorer, 900.0);
   ASSERT_TRUE(explorer.done()) << "still exploring after " << t << " s";
   EXPECT_EQ(explorer.end_reason(), "explored") << explorer.report().dump(2);
@@ -170,8 +176,7 @@ TEST(Explorer, SeesTheWholeRoomAndEndsWhenNoFrontierIsLeft) {
 
 TEST(Explorer, AnEnclosedStartEndsWithThatReason) {
   FakeWorld world(true);  // walls round the start, 1.4 m a side
-  Explorer explorer(ControllerParams{}, ExplorationOptions{},
-                    [&](bool) { return world.map(); });
+  Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return world.map(); });
   world.run(explorer, 300.0);
   ASSERT_TRUE(explorer.done());
   EXPECT_EQ(explorer.end_reason(), "start_enclosed") << explorer.report().dump(2);
@@ -180,8 +185,7 @@ TEST(Explorer, AnEnclosedStartEndsWithThatReason) {
 TEST(Explorer, ARobotThatCannotMoveEndsWithThatReason) {
   FakeWorld world;
   world.can_move = false;
-  Explorer explorer(ControllerParams{}, ExplorationOptions{},
-                    [&](bool) { return world.map(); });
+  Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return world.map(); });
   const double t = world.run(explorer, 300.0);
   ASSERT_TRUE(explorer.done());
   EXPECT_EQ(explorer.end_reason(), "robot_cannot_move");

@@ -1,0 +1,18 @@
+# The small arena explored without its route (issue 9): frontiers on the maps as they grow,
+# then the navigation to the goal over them. `rescue scenario assets/scenarios/explore_small_6x4.yaml`
+# (about 30 s); the test suite runs it. Targets: 95 % of the true reachable floor and every
+# victim within 300 s (README "Exploration" says what is met).
+format: rescue-scenario/1
+name: explore_small_6x4
+description: Exploration instead of the route, then semantic and topological maps, victims, navigation.
+arena: ../arenas/small_6x4.yaml
+seed: 1
+exploration: {budget_s: 300}
+expect:
+  - exploration.stop_reason == "explored"
+  - exploration.time_s <= 300
+  - exploration.coverage >= 0.9
+  - victims.found >= 3
+  - victims.false_victims <= 1
+  - metric_map.occupied_precision >= 0.7
+  - topology.edges_crossing_walls == 0
