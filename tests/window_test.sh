@@ -6,13 +6,15 @@ set -u
 rescue=$1
 source "$(dirname "${BASH_SOURCE[0]}")/script_helpers.sh"
 
-# 4 s simulated: the mission stops on its time limit (exit 3, as asked).
+# 4 s simulated: the mission stops on its time limit (exit 3, as asked). The X authority file
+# lives in the test's own folder: xvfb-run's temporary folder of its own failed its clean-up
+# once in CI (exit 5 after a passing mission), which is no fault of ours.
 start=$(date +%s.%N)
-xvfb-run -a "$rescue" mission --window --max-time 4 --no-navigate --out "$work/window" \
+xvfb-run -a -f "$work/xauthority" -e "$work/xvfb.log" "$rescue" mission --window --max-time 4 --no-navigate --out "$work/window" \
   >"$work/stdout" 2>"$work/stderr"
 status=$?
 end=$(date +%s.%N)
-[[ $status -eq 3 ]] || fail "window mission: exit $status, expected 3 ($(tail -3 "$work/stderr"))"
+[[ $status -eq 3 ]] || fail "window mission: exit $status, expected 3 ($(tail -3 "$work/stderr"; tail -3 "$work/xvfb.log"))"
 report="$work/window/small_6x4/report.json"
 if [[ -f "$report" ]]; then
   # A frame per detector frame (every 6th of the 120 camera frames), none closed by a user.
