@@ -42,6 +42,7 @@ void Explorer::refresh_map(bool final_check) {
   map_ = maps_(final_check);
   ++refreshes_;
   for (const Eigen::Vector2d& b : bumped_m_) map_->mark_obstacle(b, options_.reflex_block_m);
+  map_->update_margins();
 }
 
 std::vector<size_t> Explorer::free_cells_round(const Eigen::Vector2d& p) const {
@@ -107,13 +108,11 @@ bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
       continue;
     }
     goal_cell_ = c.goal_cell;
-    goal_m_ = map_->centre_of({int(goal_cell_ % size_t(map_->spec().dims.x())),
-                               int(goal_cell_ / size_t(map_->spec().dims.x()))});
+    goal_m_ = map_->centre_of(goal_cell_);
     look_at_m_ = c.look_at_m;
     path_m_.clear();
     for (size_t i = goal_cell_; i != kNone; i = previous[i]) {
-      path_m_.push_back(map_->centre_of(
-          {int(i % size_t(map_->spec().dims.x())), int(i / size_t(map_->spec().dims.x()))}));
+      path_m_.push_back(map_->centre_of(i));
     }
     std::reverse(path_m_.begin(), path_m_.end());
     path_next_ = 0;
@@ -140,9 +139,7 @@ bool Explorer::plan_path(const Eigen::Vector2d& p) {
   }
   if (cells.empty()) return false;
   path_m_.clear();
-  const int nx = map_->spec().dims.x();
-  for (const size_t i : cells)
-    path_m_.push_back(map_->centre_of({int(i % size_t(nx)), int(i / size_t(nx))}));
+  for (const size_t i : cells) path_m_.push_back(map_->centre_of(i));
   path_next_ = 0;
   ++replans_;
   return true;
@@ -184,9 +181,7 @@ void Explorer::next_waypoint(const Eigen::Vector2d& p) {
 bool Explorer::target_still_open() const {
   for (const FrontierCluster& c : clusters_) {
     for (const size_t i : c.cells) {
-      const int nx = map_->spec().dims.x();
-      if ((map_->centre_of({int(i % size_t(nx)), int(i / size_t(nx))}) - look_at_m_).norm() <=
-          kSameFrontierM) {
+      if ((map_->centre_of(i) - look_at_m_).norm() <= kSameFrontierM) {
         return true;
       }
     }

@@ -70,7 +70,8 @@ class Explorer {
  public:
   // The map the explorer plans on, as the maps are now; `final_check` when the explorer is
   // about to end for want of frontiers (the source should first bring its classes up to
-  // date). The robot's start (world x, y) anchors the start disc.
+  // date). The map may come with marks not yet in its margins: the explorer adds its own and
+  // calls update_margins().
   using MapSource = std::function<TraversabilityMap(bool final_check)>;
   Explorer(const ControllerParams& controller, const ExplorationOptions& options, MapSource maps);
 

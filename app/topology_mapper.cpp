@@ -29,6 +29,7 @@ TopologyBuild build_mission_topology(const OccupancyGrid& grid,
                       0.0,
                       track_m};
   build.map.mark_driven(track_m, options.track_radius_m);
+  build.map.update_margins();
   // Wall cells for the study's wall test: columns holding wall voxels that the traversability
   // also calls obstacles (a lone wall-labelled voxel of noise is neither).
   std::vector<std::uint8_t> walls = class_cells(grid, classes, int(SegClass::wall));

@@ -166,10 +166,7 @@ void ReachableFloor::missing(const TraversabilityMap& map, size_t& unknown,
 double ReachableFloor::observed_share(const TraversabilityMap& map) const {
   if (cells_.empty()) return 0.0;
   size_t seen = 0;
-  for (const size_t i : cells_) {
-    const CellKind k = map.kind(i);
-    seen += k == CellKind::floor || k == CellKind::inclined_ramp || k == CellKind::flat_ramp;
-  }
+  for (const size_t i : cells_) seen += walkable(map.kind(i));
   return double(seen) / double(cells_.size());
 }
 

@@ -8,10 +8,6 @@ namespace rescue {
 
 namespace {
 
-bool walkable(CellKind k) {
-  return k == CellKind::floor || k == CellKind::inclined_ramp || k == CellKind::flat_ramp;
-}
-
 // True when no obstacle cell lies on the straight line between two cell centres (the camera
 // at a would see b, walls being the only thing the map knows to hide the ground).
 bool in_sight(const TraversabilityMap& map, const Eigen::Vector2d& a_m,
@@ -59,7 +55,7 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
       const size_t i = stack.back();
       stack.pop_back();
       cluster.cells.push_back(i);
-      const Eigen::Vector2i c(int(i % size_t(nx)), int(i / size_t(nx)));
+      const Eigen::Vector2i c = map.cell_at(i);
       sum += map.centre_of(c);
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
@@ -92,7 +88,6 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
       if (d2 >= r_min * r_min && d2 <= r_max * r_max) ring.emplace_back(dx, dy);
     }
   }
-  const int nx = spec.dims.x();
   for (FrontierCluster& cluster : clusters) {
     cluster.goal_cell = SIZE_MAX;
     cluster.score = 0.0;
@@ -101,7 +96,7 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
     const size_t stride = std::max<size_t>(1, cluster.cells.size() / 60);
     for (size_t k = 0; k < cluster.cells.size(); k += stride) {
       const size_t f = cluster.cells[k];
-      const Eigen::Vector2i fc(int(f % size_t(nx)), int(f / size_t(nx)));
+      const Eigen::Vector2i fc = map.cell_at(f);
       const Eigen::Vector2d f_m = map.centre_of(fc);
       for (const Eigen::Vector2i& d : ring) {
         const Eigen::Vector2i g = fc + d;

@@ -377,8 +377,7 @@ Topology build_topology(const std::vector<Segment>& segments, const Traversabili
   // Cells no candidate sees (in corners between the candidates' lattice): a node on the cell.
   for (const size_t i : universe) {
     if (covered[i] || !map.free(i)) continue;
-    const Eigen::Vector2i cell(int(i % size_t(nx)), int(i / size_t(nx)));
-    Candidate c{map.centre_of(cell), {}};
+    Candidate c{map.centre_of(i), {}};
     c.cells = cells_seen_from(c.at);
     for (const size_t j : c.cells) covered[j] = 1;
     covered[i] = 1;
@@ -438,9 +437,7 @@ Topology build_topology(const std::vector<Segment>& segments, const Traversabili
       if ((at(i) - from).norm() < (at(home) - from).norm()) home = i;
     }
     const auto cell_index = [&](const Eigen::Vector2d& p) { return map.index(map.cell_of(p)); };
-    const auto cell_centre = [&](size_t c) {
-      return map.centre_of({int(c % size_t(nx)), int(c / size_t(nx))});
-    };
+    const auto cell_centre = [&](size_t c) { return map.centre_of(c); };
     std::vector<std::uint8_t> given_up(topo.nodes.size(), 0);
     for (int round = 0; round < 256; ++round) {
       std::vector<size_t> sources;

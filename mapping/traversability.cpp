@@ -26,10 +26,6 @@ std::vector<Eigen::Vector2i> disc(double radius_cells) {
   return offsets;
 }
 
-bool walkable(CellKind k) {
-  return k == CellKind::floor || k == CellKind::inclined_ramp || k == CellKind::flat_ramp;
-}
-
 }  // namespace
 
 CellSpec cells_of(const GridSpec& grid) {
@@ -48,7 +44,7 @@ TraversabilityMap::TraversabilityMap(const CellSpec& spec, std::vector<CellKind>
     throw std::invalid_argument("TraversabilityMap: per-cell arrays differ from the cell count");
   }
   smooth_noise();
-  inflate();
+  update_margins();
 }
 
 int TraversabilityMap::level_neighbours(int x, int y, float z) const {
@@ -112,7 +108,7 @@ bool TraversabilityMap::at_drop(int x, int y, const std::vector<float>& median) 
   return false;
 }
 
-void TraversabilityMap::inflate() {
+void TraversabilityMap::update_margins() {
   blocked_.assign(spec_.cell_count(), 0);
   const std::vector<float> median = median_surface();
   const auto obstacle_disc = disc(params_.robot_radius_m / spec_.resolution_m);
@@ -137,6 +133,7 @@ void TraversabilityMap::inflate() {
       }
     }
   }
+  margins_stale_ = false;
 }
 
 void TraversabilityMap::mark_driven(const std::vector<Eigen::Vector3d>& track_m, double radius_m) {
@@ -150,7 +147,7 @@ void TraversabilityMap::mark_driven(const std::vector<Eigen::Vector3d>& track_m,
       surface_z_[index(q)] = float(p.z());
     }
   }
-  inflate();
+  margins_stale_ = true;
 }
 
 std::vector<size_t> TraversabilityMap::floor_round(const Eigen::Vector3d& p_m,
@@ -191,7 +188,7 @@ void TraversabilityMap::assume_floor(const std::vector<size_t>& cells, double z_
     kind_[i] = CellKind::floor;
     surface_z_[i] = float(z_m);
   }
-  inflate();
+  margins_stale_ = true;
 }
 
 void TraversabilityMap::mark_obstacle(const Eigen::Vector2d& p_m, double radius_m) {
@@ -199,7 +196,7 @@ void TraversabilityMap::mark_obstacle(const Eigen::Vector2d& p_m, double radius_
   for (const Eigen::Vector2i& d : disc(radius_m / spec_.resolution_m)) {
     if (contains(c + d)) kind_[index(c + d)] = CellKind::obstacle;
   }
-  inflate();
+  margins_stale_ = true;
 }
 
 TraversabilityMap TraversabilityMap::from_maps(const OccupancyGrid& grid,
@@ -336,8 +333,7 @@ bool TraversabilityMap::step_ok(size_t a, size_t b) const {
 }
 
 bool TraversabilityMap::level_across(size_t i, const Eigen::Vector2d& offset_m) const {
-  const int nx = spec_.dims.x();
-  const Eigen::Vector2d c = centre_of({int(i % size_t(nx)), int(i / size_t(nx))});
+  const Eigen::Vector2d c = centre_of(i);
   for (const double side : {1.0, -1.0}) {
     const Eigen::Vector2i q = cell_of(c + side * offset_m);
     if (!contains(q)) continue;
@@ -352,8 +348,8 @@ bool TraversabilityMap::along_slope(size_t i, int dx, int dy) const {
   if (kind_[i] != CellKind::inclined_ramp) return true;
   // The surface's gradient over 3 cells either way (0.6 m: the voxel layers of a 15.8 deg
   // ramp step every 0.36 m), from walkable cells only.
-  const int nx = spec_.dims.x();
-  const int x = int(i % size_t(nx)), y = int(i / size_t(nx));
+  const Eigen::Vector2i cell = cell_at(i);
+  const int x = cell.x(), y = cell.y();
   const auto height = [&](int u, int v, float& z) {
     const Eigen::Vector2i c(u, v);
     if (!contains(c) || !walkable(kind_[index(c)])) return false;
@@ -384,7 +380,7 @@ bool TraversabilityMap::segment_free(const Eigen::Vector2d& a_m, const Eigen::Ve
     const Eigen::Vector2i c = cell_of(a_m + (b_m - a_m) * (double(s) / n));
     if (!contains(c)) return false;
     const size_t i = index(c);
-    if (blocked_[i]) return false;
+    if (!free(i)) return false;
     if (previous != std::numeric_limits<size_t>::max() && i != previous && !step_ok(previous, i)) {
       return false;
     }
@@ -395,8 +391,8 @@ bool TraversabilityMap::segment_free(const Eigen::Vector2d& a_m, const Eigen::Ve
 
 template <typename Visit>
 void TraversabilityMap::for_each_move(size_t i, Visit&& visit) const {
-  const int nx = spec_.dims.x();
-  const int x = int(i % size_t(nx)), y = int(i / size_t(nx));
+  const Eigen::Vector2i cell = cell_at(i);
+  const int x = cell.x(), y = cell.y();
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
       const Eigen::Vector2i c(x + dx, y + dy);
@@ -456,12 +452,13 @@ template <typename Stop>
 size_t TraversabilityMap::dijkstra(const std::vector<size_t>& sources, std::vector<double>& dist,
                                    std::vector<size_t>& previous, Stop&& stop) const {
   constexpr size_t kNone = std::numeric_limits<size_t>::max();
+  blocked();  // throws when marked since the last update_margins()
   dist.assign(spec_.cell_count(), std::numeric_limits<double>::infinity());
   previous.assign(spec_.cell_count(), kNone);
   using Item = std::pair<double, size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   for (const size_t s : sources) {
-    if (s < dist.size() && !blocked_[s] && dist[s] > 0.0) dist[s] = 0.0, queue.push({0.0, s});
+    if (s < dist.size() && free(s) && dist[s] > 0.0) dist[s] = 0.0, queue.push({0.0, s});
   }
   while (!queue.empty()) {
     // Plain copies, not a structured binding: clang 14 (the fuzz build) cannot capture one.
@@ -508,7 +505,7 @@ std::vector<double> TraversabilityMap::distances_from(const std::vector<size_t>&
 double TraversabilityMap::shortest_path_m(const Eigen::Vector2d& a_m,
                                           const Eigen::Vector2d& b_m) const {
   const Eigen::Vector2i a = cell_of(a_m), b = cell_of(b_m);
-  if (!contains(a) || !contains(b) || blocked_[index(a)] || blocked_[index(b)]) return -1.0;
+  if (!contains(a) || !contains(b) || !free(index(a)) || !free(index(b))) return -1.0;
   std::vector<std::uint8_t> target(spec_.cell_count(), 0);
   target[index(b)] = 1;
   double length = -1.0;
@@ -518,7 +515,7 @@ double TraversabilityMap::shortest_path_m(const Eigen::Vector2d& a_m,
 std::vector<std::uint8_t> TraversabilityMap::reachable_from(const Eigen::Vector2d& p_m) const {
   std::vector<std::uint8_t> reached(spec_.cell_count(), 0);
   const Eigen::Vector2i a = cell_of(p_m);
-  if (!contains(a) || blocked_[index(a)]) return reached;
+  if (!contains(a) || !free(index(a))) return reached;
   std::deque<size_t> queue{index(a)};
   reached[index(a)] = 1;
   while (!queue.empty()) {
@@ -539,7 +536,7 @@ bool TraversabilityMap::nearest_free(const Eigen::Vector2d& p_m, double max_dist
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx) {
       const Eigen::Vector2i c(a.x() + dx, a.y() + dy);
-      if (!contains(c) || blocked_[index(c)]) continue;
+      if (!contains(c) || !free(index(c))) continue;
       const double d = (centre_of(c) - p_m).norm();
       if (d <= max_distance_m && d < best) best = d, out_m = centre_of(c);
     }

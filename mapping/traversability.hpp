@@ -5,6 +5,7 @@
 // yardstick), then used for the topological map's edge checks and shortest paths.
 
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Core>
@@ -14,6 +15,11 @@
 namespace rescue {
 
 enum class CellKind : std::uint8_t { unknown, floor, inclined_ramp, flat_ramp, obstacle };
+
+// A surface the robot drives on: floor, an inclined ramp or a flat ramp's top.
+inline bool walkable(CellKind k) {
+  return k == CellKind::floor || k == CellKind::inclined_ramp || k == CellKind::flat_ramp;
+}
 
 struct TraversabilityParams {
   // Obstacles and drops are inflated by it: the P3-AT's half width (0.25 m) and 5 cm for the
@@ -64,6 +70,10 @@ class TraversabilityMap {
                                      const std::vector<std::uint8_t>& voxel_classes,
                                      const TraversabilityParams& params);
 
+  // The marks below (mark_driven, assume_floor, mark_obstacle) change the cells only: after a
+  // batch of them, update_margins() recomputes what the robot's radius blocks, once. Until then
+  // every question about free cells or paths throws std::logic_error.
+  //
   // Cells within radius_m of where the robot has driven (world x, y and the ground's z) are
   // known to carry it: unknown ones among them become floor at the track's height. (The camera
   // sees nothing nearer than 0.8 m, so the ground under the start and under the last stretch
@@ -84,6 +94,8 @@ class TraversabilityMap {
   // Cells within radius_m of p (world x, y) become obstacles (something the robot ran into
   // that the map does not hold).
   void mark_obstacle(const Eigen::Vector2d& p_m, double radius_m);
+  // The blocked mask from the cells as they now are (the obstacles' and drops' margins).
+  void update_margins();
 
   const CellSpec& spec() const { return spec_; }
   const TraversabilityParams& params() const { return params_; }
@@ -95,11 +107,15 @@ class TraversabilityMap {
   }
   Eigen::Vector2i cell_of(const Eigen::Vector2d& p_m) const;
   Eigen::Vector2d centre_of(const Eigen::Vector2i& cell) const;
+  Eigen::Vector2i cell_at(size_t i) const {
+    return {int(i % size_t(spec_.dims.x())), int(i / size_t(spec_.dims.x()))};
+  }
+  Eigen::Vector2d centre_of(size_t i) const { return centre_of(cell_at(i)); }
   CellKind kind(size_t i) const { return kind_[i]; }
   float surface_z_m(size_t i) const { return surface_z_[i]; }
   // The robot's centre may stand here: walkable, no obstacle or drop within the robot's
   // radius, no unknown cell within unknown_radius_m.
-  bool free(size_t i) const { return !blocked_[i]; }
+  bool free(size_t i) const { return !blocked()[i]; }
   bool free_at(const Eigen::Vector2d& p_m) const;
   // The ground half_track_m round cell i (8 directions) holds no obstacle and no walkable
   // cell more than max_step_m from i's surface: the robot can turn in place there.
@@ -162,12 +178,18 @@ class TraversabilityMap {
   // A walkable cell beside a drop: a 4-neighbour whose median surface is more than max_step_m
   // from its own, or an unknown 4-neighbour of a raised surface that is not a hole in it.
   bool at_drop(int x, int y, const std::vector<float>& median) const;
-  void inflate();  // blocked_ from kind_ and the drops
+  // blocked_, checked current: a mark since the last update_margins() throws.
+  const std::vector<std::uint8_t>& blocked() const {
+    if (margins_stale_)
+      throw std::logic_error("TraversabilityMap: marked without update_margins()");
+    return blocked_;
+  }
   CellSpec spec_;
   TraversabilityParams params_;
   std::vector<CellKind> kind_;
   std::vector<float> surface_z_;
   std::vector<std::uint8_t> blocked_;
+  bool margins_stale_ = true;
 };
 
 }  // namespace rescue

@@ -41,7 +41,7 @@ TEST(Frontiers, TheEdgeOfTheSeenFloorIsOneClusterWithAGoalInView) {
   score_frontiers(map, dist, params, clusters);
   const FrontierCluster& c = clusters[0];
   ASSERT_NE(c.goal_cell, SIZE_MAX);
-  const Eigen::Vector2d goal = map.centre_of({int(c.goal_cell % 60), int(c.goal_cell / 60)});
+  const Eigen::Vector2d goal = map.centre_of(c.goal_cell);
   const double range = (goal - c.look_at_m).norm();
   EXPECT_GE(range, FrontierParams{}.view_min_m - 1e-9);
   EXPECT_LE(range, params.view_max_m + 1e-9);
@@ -107,7 +107,7 @@ struct FakeWorld {
     const TraversabilityMap t = truth_map();
     const Eigen::Vector2d c(pose.x_m, pose.y_m);
     for (size_t i = 0; i < spec.cell_count(); ++i) {
-      const Eigen::Vector2d q = t.centre_of({int(i % 60), int(i / 60)});
+      const Eigen::Vector2d q = t.centre_of(i);
       const Eigen::Vector2d d = q - c;
       const double r = d.norm();
       if (r < 0.8 || r > 3.5) continue;

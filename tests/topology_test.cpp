@@ -187,8 +187,7 @@ TEST(Topology, NodeRulesOnHandBuiltSegments) {
   const std::vector<std::uint8_t> reachable = map.reachable_from({0.6, 2.7});
   std::vector<std::uint8_t> covered(reachable.size(), 0);
   const auto sees = [&](const Eigen::Vector2d& p, size_t i) {
-    const Eigen::Vector2d c =
-        map.centre_of({int(i % size_t(map.spec().dims.x())), int(i / size_t(map.spec().dims.x()))});
+    const Eigen::Vector2d c = map.centre_of(i);
     return reachable[i] && map.kind(i) == CellKind::floor &&
            (c - p).norm() <= params.floor_cover_radius_m && map.segment_free(p, c);
   };
