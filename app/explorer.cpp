@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "app/image_files.hpp"
+#include "app/topology_mapper.hpp"
 #include "robot/route_follower.hpp"
 
 namespace rescue {
@@ -43,6 +45,22 @@ void Explorer::refresh_map(bool final_check) {
   ++refreshes_;
   for (const Eigen::Vector2d& b : bumped_m_) map_->mark_obstacle(b, options_.reflex_block_m);
   map_->update_margins();
+}
+
+bool Explorer::obstacle_near(const Eigen::Vector2d& p, double radius_m) const {
+  if (!map_) return false;
+  const int r = int(std::ceil(radius_m / map_->spec().resolution_m));
+  const Eigen::Vector2i c = map_->cell_of(p);
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
+      if (map_->contains(q) && map_->kind(map_->index(q)) == CellKind::obstacle &&
+          (map_->centre_of(q) - p).norm() <= radius_m) {
+        return true;
+      }
+    }
+  }
+  return false;
 }
 
 std::vector<size_t> Explorer::free_cells_round(const Eigen::Vector2d& p) const {
@@ -158,12 +176,29 @@ bool Explorer::second_pass(const Pose2& pose, double t_s) {
 void Explorer::next_waypoint(const Eigen::Vector2d& p) {
   // The farthest path point within the lookahead that a straight drive from here reaches,
   // taking the points in order (a leg never cuts a corner the path goes round).
+  // A leg also keeps as far from walls as the path does (the path keeps its clearance, a
+  // straight leg across a bend would cut it: a wall's end 0.25 m from the leg is clipped).
+  const auto clearance_at = [&](const Eigen::Vector2d& q) {
+    const Eigen::Vector2i c = map_->cell_of(q);
+    return map_->contains(c) ? double(map_->clearance_m(map_->index(c))) : 0.0;
+  };
+  const auto leg_clearance = [&](const Eigen::Vector2d& b) {
+    const double step = 0.25 * map_->spec().resolution_m;
+    const int n = std::max(1, int(std::ceil((b - p).norm() / step)));
+    double least = std::numeric_limits<double>::infinity();
+    for (int s = 1; s <= n; ++s)
+      least = std::min(least, clearance_at(p + (b - p) * (double(s) / n)));
+    return least;
+  };
   size_t best = kNone;
   double along = 0.0;
+  double path_clearance = std::numeric_limits<double>::infinity();
   for (size_t j = path_next_; j < path_m_.size(); ++j) {
     if (j > path_next_) along += (path_m_[j] - path_m_[j - 1]).norm();
     if (along > options_.lookahead_m) break;
-    if (!map_->segment_drivable(p, path_m_[j])) {
+    path_clearance = std::min(path_clearance, clearance_at(path_m_[j]));
+    if (!map_->segment_drivable(p, path_m_[j]) ||
+        (j > path_next_ && leg_clearance(path_m_[j]) + 0.05 < path_clearance)) {
       if (best == kNone) best = j;  // next to a wall: the next cell of the path as it is
       break;
     }
@@ -230,13 +265,17 @@ Twist Explorer::fail_and_back_off(double t_s) {
 
 Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double roll_rad) {
   const Eigen::Vector2d p(pose.x_m, pose.y_m);
+  last_position_m_ = p;
   Twist twist;
   if (state_ != State::done && state_ != State::backoff &&
       (std::abs(pitch_rad) > deg_to_rad(options_.max_pitch_deg) ||
        std::abs(roll_rad) > deg_to_rad(options_.max_roll_deg))) {
     // Tilting where the map said flat: back off, and keep clear of the spot ahead.
     ++reflexes_;
-    bumped_m_.push_back(p + 0.5 * Eigen::Vector2d(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad)));
+    if (!obstacle_near(p, options_.reflex_known_m)) {
+      bumped_m_.push_back(p +
+                          0.5 * Eigen::Vector2d(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad)));
+    }
     give_up_target("tilted");
     still_since_s_ = -1.0;
     return fail_and_back_off(t_s);
@@ -380,6 +419,35 @@ nlohmann::json Explorer::report() const {
           {"second_pass", second_pass_},
           {"tilt_reflexes", reflexes_},
           {"targets", targets}};
+}
+
+void write_exploration_map(const std::filesystem::path& path, const Explorer& explorer) {
+  const TraversabilityMap& map = *explorer.map();
+  const std::vector<std::uint8_t> reachable = map.reachable_from(explorer.last_position_m());
+  ColorImage image = traversability_image(map, &reachable);
+  constexpr int kCell = 8;  // as traversability_image draws them
+  const int ny = map.spec().dims.y();
+  const auto paint = [&](const Eigen::Vector2i& c, Rgb8 colour) {
+    if (!map.contains(c)) return;
+    for (int dv = 0; dv < kCell; ++dv) {
+      for (int du = 0; du < kCell; ++du) {
+        image.at(c.x() * kCell + du, (ny - 1 - c.y()) * kCell + dv) = colour;
+      }
+    }
+  };
+  FrontierParams every;
+  every.min_cluster_cells = 1;
+  for (const FrontierCluster& f : find_frontiers(map, every)) {
+    for (const size_t i : f.cells) paint(map.cell_at(i), {200, 200, 200});
+  }
+  for (const FrontierCluster& f : explorer.frontiers()) {
+    for (const size_t i : f.cells) paint(map.cell_at(i), {255, 255, 255});
+  }
+  const Eigen::Vector2i robot = map.cell_of(explorer.last_position_m());
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) paint(robot + Eigen::Vector2i(dx, dy), {0, 0, 0});
+  }
+  write_color_png(path, image);
 }
 
 }  // namespace rescue

@@ -6,6 +6,7 @@
 // frontier and replan. Ends when no reachable frontier is left, or with the reason it cannot
 // go on (the mission's time budget ends it from outside).
 
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -54,6 +55,13 @@ struct ExplorationOptions {
   double max_pitch_deg = 25.0;
   double max_roll_deg = 12.0;
   double reflex_block_m = 0.3;  // radius of the spot kept clear, centred half a metre ahead
+  // Unless an obstacle the map holds lies within this of the robot's centre: then the robot
+  // clipped it (its corners reach 0.33 m), and blocking a spot beside it only cuts the way
+  // past it (a 0.3 m spot, inflated by the margin, closes a 1.2 m passage).
+  double reflex_known_m = 0.45;
+  // Paths keep this far from obstacles and drops where they can (the traversability's
+  // clearance_cost_m; 0: shortest paths).
+  double path_clearance_m = 0.45;
   FrontierParams frontiers;
 };
 
@@ -85,6 +93,11 @@ class Explorer {
   int frontiers_visited() const { return visited_; }
   // The report section `exploration` (the mission adds coverage, time and distance).
   nlohmann::json report() const;
+  // The map of the last choice (null before the first), its frontiers, and where the robot
+  // last was (world x, y, by the pose it steers by).
+  const TraversabilityMap* map() const { return map_ ? &*map_ : nullptr; }
+  const std::vector<FrontierCluster>& frontiers() const { return clusters_; }
+  const Eigen::Vector2d& last_position_m() const { return last_position_m_; }
 
  private:
   enum class State { spin, plan, drive, look, hold, backoff, done };
@@ -106,6 +119,8 @@ class Explorer {
   std::vector<size_t> source_cells(const Eigen::Vector2d& p) const;
   // The free cells within escape_radius_m of p (a robot boxed in by the map's margins).
   std::vector<size_t> free_cells_round(const Eigen::Vector2d& p) const;
+  // An obstacle cell of the map (a wall, or a spot blocked before) lies within radius_m of p.
+  bool obstacle_near(const Eigen::Vector2d& p, double radius_m) const;
 
   ControllerParams controller_;
   ExplorationOptions options_;
@@ -119,6 +134,7 @@ class Explorer {
   };
   std::vector<Looked> looked_;
   std::vector<Eigen::Vector2d> bumped_m_;  // spots the tilt reflex keeps clear
+  Eigen::Vector2d last_position_m_ = Eigen::Vector2d::Zero();
   int reflexes_ = 0;
   State state_ = State::spin;
   std::string end_reason_;
@@ -144,5 +160,11 @@ class Explorer {
   std::vector<ExplorationTarget> targets_;
   static constexpr size_t kMaxTargets = 400;
 };
+
+// exploration_map.png: the explorer's last map as traversability_image draws it, the free
+// cells its paths cannot join to the robot paler, frontier cells white (those of clusters too
+// small or given up light
+// grey), the robot a black 3 x 3 cell square.
+void write_exploration_map(const std::filesystem::path& path, const Explorer& explorer);
 
 }  // namespace rescue

@@ -451,6 +451,7 @@ MissionResult run_mission(const MissionOptions& options) {
           fill_unclassified(mapper->grid(), classes);
           TraversabilityParams params = options.topology.traversability;
           params.level_wheels_on_paths = true;
+          params.clearance_cost_m = options.exploration.path_clearance_m;
           TraversabilityMap map = TraversabilityMap::from_maps(mapper->grid(), classes, params);
           // What the camera has seen, before what the robot assumes.
           record_coverage(map, sim.loop().sim_time_s(), sim.distance_m());
@@ -479,6 +480,13 @@ MissionResult run_mission(const MissionOptions& options) {
   result.interrupted = result.stop_reason == StopReason::interrupted;
   const double mapping_sim_s = sim.loop().sim_time_s();
   const double mapping_distance_m = sim.distance_m();
+  // How far the odometry (the pose the maps were built from) has drifted when the drive ends.
+  const Pose2 mapping_odom = sim.odometry().pose(), mapping_truth = sim.robot().pose2();
+  const nlohmann::json mapping_odometry = {
+      {"position_error_m",
+       std::hypot(mapping_odom.x_m - mapping_truth.x_m, mapping_odom.y_m - mapping_truth.y_m)},
+      {"yaw_error_deg",
+       rad_to_deg(std::abs(wrap_angle_rad(mapping_odom.yaw_rad - mapping_truth.yaw_rad)))}};
   // Why the mapping drive ended, in the report's words.
   std::string mapping_stop(stop_reason_name(result.stop_reason));
   if (explore) {
@@ -592,6 +600,7 @@ MissionResult run_mission(const MissionOptions& options) {
   r["route_completed"] = result.stop_reason == StopReason::route_completed;
   r["stop_reason"] = mapping_stop;
   r["mapping_drive"] = explore ? "exploration" : "route";
+  r["mapping_odometry"] = mapping_odometry;
   r["waypoints_reached"] = sim.follower().waypoints_reached();
   r["waypoints"] = sim.follower().waypoint_count();
   r["final_pose"] = pose_json(T_true);
@@ -694,6 +703,9 @@ MissionResult run_mission(const MissionOptions& options) {
     if (mapper) mapper->write_exports(result.report_path.parent_path());
     if (semantic) semantic->write_exports(mapper->grid(), result.report_path.parent_path());
     if (victims) victims->write_images(result.report_path.parent_path());
+    if (explorer && explorer->map()) {
+      write_exploration_map(result.report_path.parent_path() / "exploration_map.png", *explorer);
+    }
     if (topology && !topology->topology.nodes.empty()) {
       for (const auto& n : navigation["planned_path"]) path.push_back(n.get<int>());
       write_topology_exports(result.report_path.parent_path(), *topology, mapper->grid(), path);
@@ -756,17 +768,20 @@ MissionResult run_mission(const MissionOptions& options) {
 }
 
 const std::vector<std::string>& report_fields() {
+  // clang-format off
   static const std::vector<std::string> fields = {
-      "arena",           "arena_file",  "robot_file",      "seed",
-      "sim_time_s",      "frames",      "frames_rendered", "distance_m",
-      "route_completed", "stop_reason", "mapping_drive",   "waypoints_reached",
-      "waypoints",       "final_pose",  "steered_by",      "depth_noise",
-      "mapped_by",       "odometry",    "rates_hz",        "victims_in_view",
-      "metric_map",      "semantic",    "victims",         "topology",
-      "navigation",      "coverage",    "exploration",     "pose_hash",
-      "determinism",     "faults",      "interrupted",     "interrupt",
-      "peak_memory_mb",  "renderer",    "wall_time_s",     "real_time_factor",
-      "timing",          "scenario",    "video",           "window"};
+      "arena",           "arena_file",   "robot_file",       "seed",
+      "sim_time_s",      "frames",       "frames_rendered",  "distance_m",
+      "route_completed", "stop_reason",  "mapping_drive",    "mapping_odometry",
+      "waypoints_reached", "waypoints",  "final_pose",       "steered_by",
+      "depth_noise",     "mapped_by",    "odometry",         "rates_hz",
+      "victims_in_view", "metric_map",   "semantic",         "victims",
+      "topology",        "navigation",   "coverage",         "exploration",
+      "pose_hash",       "determinism",  "faults",           "interrupted",
+      "interrupt",       "peak_memory_mb", "renderer",       "wall_time_s",
+      "real_time_factor", "timing",      "scenario",         "video",
+      "window"};
+  // clang-format on
   return fields;
 }
 

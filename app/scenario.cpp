@@ -289,6 +289,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
     if (exploration.has("replan_every_s")) {
       m.exploration.replan_every_s = exploration.positive("replan_every_s");
     }
+    m.exploration.path_clearance_m =
+        exploration.non_negative_or("path_clearance_m", m.exploration.path_clearance_m);
     exploration.finish();
   }
 

@@ -161,6 +161,47 @@ std::vector<std::uint8_t> load_voxel_classes(const std::filesystem::path& path,
   return classes;
 }
 
+ColorImage traversability_image(const TraversabilityMap& map,
+                                const std::vector<std::uint8_t>* reachable) {
+  constexpr int kCell = 8;
+  ColorImage trav(map.spec().dims.x() * kCell, map.spec().dims.y() * kCell);
+  for (int y = 0; y < map.spec().dims.y(); ++y) {
+    for (int x = 0; x < map.spec().dims.x(); ++x) {
+      const size_t i = map.index({x, y});
+      Rgb8 c{128, 128, 128};
+      switch (map.kind(i)) {
+        case CellKind::floor:
+          c = seg_class_colour(int(SegClass::floor));
+          break;
+        case CellKind::inclined_ramp:
+          c = seg_class_colour(int(SegClass::inclined_ramp));
+          break;
+        case CellKind::flat_ramp:
+          c = seg_class_colour(int(SegClass::flat_ramp));
+          break;
+        case CellKind::obstacle:
+          c = {200, 0, 0};
+          break;
+        case CellKind::unknown:
+          break;
+      }
+      if (!map.free(i) && map.kind(i) != CellKind::obstacle) {
+        c = {std::uint8_t(c.r / 2), std::uint8_t(c.g / 2), std::uint8_t(c.b / 2)};
+      } else if (reachable && map.free(i) && !(*reachable)[i]) {
+        // Free but cut off from the robot: halfway to white.
+        c = {std::uint8_t((c.r + 255) / 2), std::uint8_t((c.g + 255) / 2),
+             std::uint8_t((c.b + 255) / 2)};
+      }
+      for (int dv = 0; dv < kCell; ++dv) {
+        for (int du = 0; du < kCell; ++du) {
+          trav.at(x * kCell + du, (map.spec().dims.y() - 1 - y) * kCell + dv) = c;
+        }
+      }
+    }
+  }
+  return trav;
+}
+
 void write_topology_exports(const std::filesystem::path& dir, const TopologyBuild& build,
                             const OccupancyGrid& grid, const std::vector<int>& path) {
   const std::vector<std::uint8_t>& voxel_classes = build.voxel_classes;
@@ -227,42 +268,8 @@ void write_topology_exports(const std::filesystem::path& dir, const TopologyBuil
   }
   write_color_png(dir / "topology.png", image);
 
-  // The traversability the edges were checked against: free cells by surface (floor yellow,
-  // inclined ramp blue, flat ramp pink), cells the robot's centre may not take darker,
-  // obstacles red, unknown grey.
-  const TraversabilityMap& map = build.map;
-  constexpr int kCell = 8;
-  ColorImage trav(map.spec().dims.x() * kCell, map.spec().dims.y() * kCell);
-  for (int y = 0; y < map.spec().dims.y(); ++y) {
-    for (int x = 0; x < map.spec().dims.x(); ++x) {
-      const size_t i = map.index({x, y});
-      Rgb8 c{128, 128, 128};
-      switch (map.kind(i)) {
-        case CellKind::floor:
-          c = seg_class_colour(int(SegClass::floor));
-          break;
-        case CellKind::inclined_ramp:
-          c = seg_class_colour(int(SegClass::inclined_ramp));
-          break;
-        case CellKind::flat_ramp:
-          c = seg_class_colour(int(SegClass::flat_ramp));
-          break;
-        case CellKind::obstacle:
-          c = {200, 0, 0};
-          break;
-        case CellKind::unknown:
-          break;
-      }
-      if (!map.free(i) && map.kind(i) != CellKind::obstacle) {
-        c = {std::uint8_t(c.r / 2), std::uint8_t(c.g / 2), std::uint8_t(c.b / 2)};
-      }
-      for (int dv = 0; dv < kCell; ++dv) {
-        for (int du = 0; du < kCell; ++du) {
-          trav.at(x * kCell + du, (map.spec().dims.y() - 1 - y) * kCell + dv) = c;
-        }
-      }
-    }
-  }
+  // The traversability the edges were checked against.
+  const ColorImage trav = traversability_image(build.map);
   write_color_png(dir / "traversability.png", trav);
 }
 

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/image.hpp"
 #include "mapping/topology.hpp"
 #include "mapping/traversability.hpp"
 #include "world/arena_model.hpp"
@@ -54,6 +55,12 @@ void save_voxel_classes(const std::filesystem::path& path,
 // Throws std::runtime_error naming the file for a missing, foreign or truncated one, or one
 // whose voxel count differs from `voxel_count`.
 std::vector<std::uint8_t> load_voxel_classes(const std::filesystem::path& path, size_t voxel_count);
+
+// A top-down picture of the map, 8 pixels per cell, +y up: free cells by surface (floor
+// yellow, inclined ramp blue, flat ramp pink), cells the robot's centre may not take darker,
+// obstacles red, unknown grey; with `reachable` (a mask per cell), free cells outside it paler.
+ColorImage traversability_image(const TraversabilityMap& map,
+                                const std::vector<std::uint8_t>* reachable = nullptr);
 
 // topology.json (nodes with class and position, edges with weights, the track), topology.graphml,
 // topology.png (the graph and `path` over the top-down semantic map, nodes coloured by class)

@@ -113,6 +113,9 @@ void TraversabilityMap::update_margins() {
   const std::vector<float> median = median_surface();
   const auto obstacle_disc = disc(params_.robot_radius_m / spec_.resolution_m);
   const auto unknown_disc = disc(params_.unknown_radius_m / spec_.resolution_m);
+  const bool clearance = params_.clearance_cost_m > 0.0;
+  const auto clearance_disc = disc(params_.clearance_cost_m / spec_.resolution_m);
+  clearance_.assign(clearance ? spec_.cell_count() : 0, float(params_.clearance_cost_m));
   for (int y = 0; y < spec_.dims.y(); ++y) {
     for (int x = 0; x < spec_.dims.x(); ++x) {
       const size_t i = index({x, y});
@@ -130,6 +133,13 @@ void TraversabilityMap::update_margins() {
       for (const Eigen::Vector2i& d : *offsets) {
         const Eigen::Vector2i c(x + d.x(), y + d.y());
         if (contains(c)) blocked_[index(c)] = 1;
+      }
+      if (!clearance || offsets != &obstacle_disc) continue;
+      for (const Eigen::Vector2i& d : clearance_disc) {
+        const Eigen::Vector2i c(x + d.x(), y + d.y());
+        if (!contains(c)) continue;
+        float& near = clearance_[index(c)];
+        near = std::min(near, float(spec_.resolution_m * d.cast<double>().norm()));
       }
     }
   }
@@ -407,7 +417,12 @@ void TraversabilityMap::for_each_move(size_t i, Visit&& visit) const {
            !along_slope(j, dx, dy) || !along_slope(i, dx, dy))) {
         continue;
       }
-      visit(j, spec_.resolution_m * (diagonal ? std::sqrt(2.0) : 1.0));
+      double length = spec_.resolution_m * (diagonal ? std::sqrt(2.0) : 1.0);
+      if (!clearance_.empty()) {
+        length *= 1.0 + params_.clearance_cost_weight *
+                            (1.0 - double(clearance_[j]) / params_.clearance_cost_m);
+      }
+      visit(j, length);
     }
   }
 }

@@ -42,6 +42,14 @@ struct TraversabilityParams {
   // the other stays below: the robot rolls over; the graph's edges are checked by
   // segment_drivable instead); and on inclined ramps moves run up or down the slope.
   bool level_wheels_on_paths = false;
+  // Paths keep away from obstacles and drops: a move onto a cell nearer than clearance_cost_m
+  // to one costs its length times 1 + clearance_cost_weight * (1 - distance / clearance_cost_m)
+  // (0: off, paths are shortest). The margin of robot_radius_m lets a path pass a wall's end
+  // 0.25 m from it, and the P3-AT's corners, 0.33 m from its centre, clip it when it turns
+  // there (the chassis climbs the wall and tilts). With it on, the path lengths and distances
+  // below are these costs, in metres.
+  double clearance_cost_m = 0.0;
+  double clearance_cost_weight = 2.0;
 };
 
 // Cells of `resolution_m` over x, y from `origin_m` (world frame, corner of cell 0).
@@ -120,6 +128,9 @@ class TraversabilityMap {
   // The ground half_track_m round cell i (8 directions) holds no obstacle and no walkable
   // cell more than max_step_m from i's surface: the robot can turn in place there.
   bool level_round(size_t i) const;
+  // Distance (m) from cell i's centre to the nearest obstacle or drop cell's centre, up to
+  // clearance_cost_m (that value where none is nearer; 0 everywhere when the cost is off).
+  float clearance_m(size_t i) const { return clearance_.empty() ? 0.0f : clearance_[i]; }
   // The kind of surface under a point (unknown outside the map).
   CellKind kind_at(const Eigen::Vector2d& p_m) const;
 
@@ -189,6 +200,7 @@ class TraversabilityMap {
   std::vector<CellKind> kind_;
   std::vector<float> surface_z_;
   std::vector<std::uint8_t> blocked_;
+  std::vector<float> clearance_;  // with clearance_cost_m > 0, per cell
   bool margins_stale_ = true;
 };
 

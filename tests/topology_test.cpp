@@ -283,6 +283,58 @@ TEST(Traversability, ShortestPathGoesRoundAWallAndStepsAreRefused) {
   EXPECT_TRUE(layer.segment_free({0.5, 0.5}, {2.5, 0.5}));
 }
 
+TEST(Traversability, ClearanceCostKeepsPathsOffAWallsEnd) {
+  // The least distance from the path's cells to the wall's cells, over the path from (1, 1)
+  // round the wall's end to (3, 1).
+  const auto least_clearance = [](const TraversabilityMap& map) {
+    std::vector<std::uint8_t> target(map.spec().cell_count(), 0);
+    target[map.index(map.cell_of({3.0, 1.0}))] = 1;
+    const std::vector<size_t> path = map.path_between({map.index(map.cell_of({1.0, 1.0}))}, target);
+    EXPECT_FALSE(path.empty());
+    double least = 1e9;
+    for (const size_t i : path) {
+      for (size_t j = 0; j < map.spec().cell_count(); ++j) {
+        if (map.kind(j) == CellKind::obstacle) {
+          least = std::min(least, (map.centre_of(i) - map.centre_of(j)).norm());
+        }
+      }
+    }
+    return least;
+  };
+  const TraversabilityMap shortest = wall_map();
+  EXPECT_LT(least_clearance(shortest), 0.37);  // the margin, 0.3 m (0.36 on a diagonal)
+  TraversabilityParams params;
+  params.clearance_cost_m = 0.45;
+  CellSpec spec = shortest.spec();
+  std::vector<CellKind> kind(spec.cell_count());
+  for (size_t i = 0; i < kind.size(); ++i) kind[i] = shortest.kind(i);
+  const TraversabilityMap clear(spec, kind, std::vector<float>(spec.cell_count(), 0.0f), params);
+  // A cost, not a rule: the path comes a cell nearer than 0.45 m where that saves more than
+  // it costs, but stays a cell further off than the margin alone keeps it.
+  EXPECT_GE(least_clearance(clear), 0.39);
+  EXPECT_FLOAT_EQ(clear.clearance_m(clear.index(clear.cell_of({2.05, 2.25}))), 0.1f);
+  EXPECT_FLOAT_EQ(clear.clearance_m(clear.index(clear.cell_of({0.5, 2.5}))), 0.45f);
+}
+
+TEST(Traversability, MarksTakeEffectAtUpdateMargins) {
+  TraversabilityMap map = wall_map();
+  EXPECT_TRUE(map.free_at({1.0, 2.6}));
+  map.mark_obstacle({1.0, 2.6}, 0.2);
+  // Questions about free cells before the margins are updated are refused, not answered wrong.
+  EXPECT_THROW(map.free_at({1.0, 2.6}), std::logic_error);
+  EXPECT_THROW(map.shortest_path_m({1.0, 1.0}, {3.0, 1.0}), std::logic_error);
+  map.update_margins();
+  EXPECT_FALSE(map.free_at({1.0, 2.6}));
+  EXPECT_FALSE(map.free_at({1.0, 2.6 - 0.2 - 0.25}));  // inside the margin round it
+  EXPECT_TRUE(map.free_at({1.0, 2.6 - 0.2 - 0.35}));
+  // The same map as one built with those cells an obstacle from the start.
+  std::vector<CellKind> kind(map.spec().cell_count());
+  for (size_t i = 0; i < kind.size(); ++i) kind[i] = map.kind(i);
+  const TraversabilityMap built(map.spec(), kind, std::vector<float>(kind.size(), 0.0f),
+                                TraversabilityParams{});
+  for (size_t i = 0; i < kind.size(); ++i) ASSERT_EQ(map.free(i), built.free(i)) << i;
+}
+
 TEST(Traversability, DrivesClearOfRampAndPlatformSides) {
   // A ramp up the x axis over x 1.0-3.0 (0.1 m per 0.5 m, as the grid's layers give it) to a
   // platform at 0.4 m over x 3.0-4.0, both over y 1.0-3.0, floor elsewhere.
