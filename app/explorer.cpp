@@ -31,6 +31,12 @@ void Explorer::finish(const std::string& reason) {
   if (!targets_.empty() && targets_.back().outcome == "running") targets_.back().outcome = reason;
 }
 
+double Explorer::reached_area_m2(const std::vector<double>& distance_m) const {
+  const double cell_m2 = map_->spec().resolution_m * map_->spec().resolution_m;
+  return cell_m2 * double(std::count_if(distance_m.begin(), distance_m.end(),
+                                        [](double d) { return std::isfinite(d); }));
+}
+
 std::vector<size_t> Explorer::source_cells(const Eigen::Vector2d& p) const {
   const Eigen::Vector2i c = map_->cell_of(p);
   if (map_->contains(c) && map_->free(map_->index(c))) return {map_->index(c)};
@@ -90,19 +96,14 @@ bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
   }
   std::vector<size_t> previous;
   std::vector<double> dist = map_->distances_from(sources, &previous);
-  const double cell_m2 = map_->spec().resolution_m * map_->spec().resolution_m;
-  const auto area = [&] {
-    return cell_m2 * double(std::count_if(dist.begin(), dist.end(),
-                                          [](double d) { return std::isfinite(d); }));
-  };
-  reachable_area_m2_ = area();
+  reachable_area_m2_ = reached_area_m2(dist);
   if (reachable_area_m2_ < options_.enclosed_area_m2) {
     // Boxed in by the map's margins (noise beside a wall, a drop's inflated edge) where the
     // robot stands: plan from the free cells round it as well.
     const std::vector<size_t> round = free_cells_round(p);
     if (round.size() > sources.size()) {
       dist = map_->distances_from(round, &previous);
-      reachable_area_m2_ = area();
+      reachable_area_m2_ = reached_area_m2(dist);
       ++escapes_;
     }
   }
@@ -304,9 +305,7 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
         const std::vector<size_t> from_start = source_cells(start_m_);
         const std::vector<double> dist =
             from_start.empty() ? std::vector<double>{} : map_->distances_from(from_start);
-        const double cell_m2 = map_->spec().resolution_m * map_->spec().resolution_m;
-        start_area_m2_ = cell_m2 * double(std::count_if(dist.begin(), dist.end(),
-                                                        [](double d) { return std::isfinite(d); }));
+        start_area_m2_ = reached_area_m2(dist);
         const bool enclosed = start_area_m2_ < options_.enclosed_area_m2;
         if (!enclosed && reachable_area_m2_ < options_.enclosed_area_m2) {
           // Boxed in where it stands while the start is open: back off and look again.
@@ -425,27 +424,18 @@ void write_exploration_map(const std::filesystem::path& path, const Explorer& ex
   const TraversabilityMap& map = *explorer.map();
   const std::vector<std::uint8_t> reachable = map.reachable_from(explorer.last_position_m());
   ColorImage image = traversability_image(map, &reachable);
-  constexpr int kCell = 8;  // as traversability_image draws them
-  const int ny = map.spec().dims.y();
-  const auto paint = [&](const Eigen::Vector2i& c, Rgb8 colour) {
-    if (!map.contains(c)) return;
-    for (int dv = 0; dv < kCell; ++dv) {
-      for (int du = 0; du < kCell; ++du) {
-        image.at(c.x() * kCell + du, (ny - 1 - c.y()) * kCell + dv) = colour;
-      }
-    }
-  };
   FrontierParams every;
   every.min_cluster_cells = 1;
   for (const FrontierCluster& f : find_frontiers(map, every)) {
-    for (const size_t i : f.cells) paint(map.cell_at(i), {200, 200, 200});
+    for (const size_t i : f.cells) paint_cell(image, map, map.cell_at(i), {200, 200, 200});
   }
   for (const FrontierCluster& f : explorer.frontiers()) {
-    for (const size_t i : f.cells) paint(map.cell_at(i), {255, 255, 255});
+    for (const size_t i : f.cells) paint_cell(image, map, map.cell_at(i), {255, 255, 255});
   }
   const Eigen::Vector2i robot = map.cell_of(explorer.last_position_m());
   for (int dy = -1; dy <= 1; ++dy) {
-    for (int dx = -1; dx <= 1; ++dx) paint(robot + Eigen::Vector2i(dx, dy), {0, 0, 0});
+    for (int dx = -1; dx <= 1; ++dx)
+      paint_cell(image, map, robot + Eigen::Vector2i(dx, dy), {0, 0, 0});
   }
   write_color_png(path, image);
 }

@@ -117,6 +117,8 @@ class Explorer {
   bool target_still_open() const;
   Twist drive_to(const Pose2& pose, const Eigen::Vector2d& target) const;
   std::vector<size_t> source_cells(const Eigen::Vector2d& p) const;
+  // The area (m^2) of the cells a distance field from distances_from reaches.
+  double reached_area_m2(const std::vector<double>& distance_m) const;
   // The free cells within escape_radius_m of p (a robot boxed in by the map's margins).
   std::vector<size_t> free_cells_round(const Eigen::Vector2d& p) const;
   // An obstacle cell of the map (a wall, or a spot blocked before) lies within radius_m of p.

@@ -161,10 +161,19 @@ std::vector<std::uint8_t> load_voxel_classes(const std::filesystem::path& path,
   return classes;
 }
 
+void paint_cell(ColorImage& image, const TraversabilityMap& map, const Eigen::Vector2i& cell,
+                Rgb8 colour) {
+  if (!map.contains(cell)) return;
+  const int v0 = (map.spec().dims.y() - 1 - cell.y()) * kCellPixels;
+  for (int dv = 0; dv < kCellPixels; ++dv) {
+    for (int du = 0; du < kCellPixels; ++du)
+      image.at(cell.x() * kCellPixels + du, v0 + dv) = colour;
+  }
+}
+
 ColorImage traversability_image(const TraversabilityMap& map,
                                 const std::vector<std::uint8_t>* reachable) {
-  constexpr int kCell = 8;
-  ColorImage trav(map.spec().dims.x() * kCell, map.spec().dims.y() * kCell);
+  ColorImage trav(map.spec().dims.x() * kCellPixels, map.spec().dims.y() * kCellPixels);
   for (int y = 0; y < map.spec().dims.y(); ++y) {
     for (int x = 0; x < map.spec().dims.x(); ++x) {
       const size_t i = map.index({x, y});
@@ -192,11 +201,7 @@ ColorImage traversability_image(const TraversabilityMap& map,
         c = {std::uint8_t((c.r + 255) / 2), std::uint8_t((c.g + 255) / 2),
              std::uint8_t((c.b + 255) / 2)};
       }
-      for (int dv = 0; dv < kCell; ++dv) {
-        for (int du = 0; du < kCell; ++du) {
-          trav.at(x * kCell + du, (map.spec().dims.y() - 1 - y) * kCell + dv) = c;
-        }
-      }
+      paint_cell(trav, map, {x, y}, c);
     }
   }
   return trav;

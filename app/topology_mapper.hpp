@@ -61,6 +61,10 @@ std::vector<std::uint8_t> load_voxel_classes(const std::filesystem::path& path, 
 // obstacles red, unknown grey; with `reachable` (a mask per cell), free cells outside it paler.
 ColorImage traversability_image(const TraversabilityMap& map,
                                 const std::vector<std::uint8_t>* reachable = nullptr);
+// Pixels per cell side in traversability_image; paint_cell fills one cell's square there.
+constexpr int kCellPixels = 8;
+void paint_cell(ColorImage& image, const TraversabilityMap& map, const Eigen::Vector2i& cell,
+                Rgb8 colour);
 
 // topology.json (nodes with class and position, edges with weights, the track), topology.graphml,
 // topology.png (the graph and `path` over the top-down semantic map, nodes coloured by class)

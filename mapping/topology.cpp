@@ -437,7 +437,6 @@ Topology build_topology(const std::vector<Segment>& segments, const Traversabili
       if ((at(i) - from).norm() < (at(home) - from).norm()) home = i;
     }
     const auto cell_index = [&](const Eigen::Vector2d& p) { return map.index(map.cell_of(p)); };
-    const auto cell_centre = [&](size_t c) { return map.centre_of(c); };
     std::vector<std::uint8_t> given_up(topo.nodes.size(), 0);
     for (int round = 0; round < 256; ++round) {
       std::vector<size_t> sources;
@@ -463,7 +462,7 @@ Topology build_topology(const std::vector<Segment>& segments, const Traversabili
       while (!joinable(at(previous), at(goal))) {
         size_t best = k;
         for (size_t m = k + 1; m + 1 < path.size(); ++m) {
-          const Eigen::Vector2d q = cell_centre(path[m]);
+          const Eigen::Vector2d q = map.centre_of(path[m]);
           if ((q - at(previous)).norm() > params.max_edge_m) break;
           if (joinable(at(previous), q)) best = m;
         }
@@ -471,7 +470,7 @@ Topology build_topology(const std::vector<Segment>& segments, const Traversabili
           joined = false;
           break;
         }
-        const Eigen::Vector2d q = cell_centre(path[best]);
+        const Eigen::Vector2d q = map.centre_of(path[best]);
         const CellKind kind = map.kind_at(q);
         const int cls = kind == CellKind::inclined_ramp ? int(SegClass::inclined_ramp)
                         : kind == CellKind::flat_ramp   ? int(SegClass::flat_ramp)
