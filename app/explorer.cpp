@@ -53,15 +53,16 @@ void Explorer::refresh_map(bool final_check) {
   map_->update_margins();
 }
 
-bool Explorer::obstacle_near(const Eigen::Vector2d& p, double radius_m) const {
+bool Explorer::tilt_source_near(const Eigen::Vector2d& p, double radius_m) const {
   if (!map_) return false;
   const int r = int(std::ceil(radius_m / map_->spec().resolution_m));
   const Eigen::Vector2i c = map_->cell_of(p);
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx) {
       const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
-      if (map_->contains(q) && map_->kind(map_->index(q)) == CellKind::obstacle &&
-          (map_->centre_of(q) - p).norm() <= radius_m) {
+      if (!map_->contains(q) || (map_->centre_of(q) - p).norm() > radius_m) continue;
+      const CellKind k = map_->kind(map_->index(q));
+      if (k == CellKind::obstacle || k == CellKind::inclined_ramp) {
         return true;
       }
     }
@@ -107,6 +108,7 @@ bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
       ++escapes_;
     }
   }
+  most_reachable_m2_ = std::max(most_reachable_m2_, reachable_area_m2_);
   score_frontiers(*map_, dist, options_.frontiers, clusters_);
   const int r = int(std::ceil(options_.give_up_radius_m / map_->spec().resolution_m));
   for (const FrontierCluster& c : clusters_) {
@@ -273,9 +275,13 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
        std::abs(roll_rad) > deg_to_rad(options_.max_roll_deg))) {
     // Tilting where the map said flat: back off, and keep clear of the spot ahead.
     ++reflexes_;
-    if (!obstacle_near(p, options_.reflex_known_m)) {
+    const bool block = !tilt_source_near(p, options_.reflex_known_m);
+    if (block) {
       bumped_m_.push_back(p +
                           0.5 * Eigen::Vector2d(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad)));
+    }
+    if (reflex_log_.size() < kMaxTargets) {
+      reflex_log_.push_back({t_s, p, rad_to_deg(pitch_rad), rad_to_deg(roll_rad), block});
     }
     give_up_target("tilted");
     still_since_s_ = -1.0;
@@ -301,12 +307,15 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
     case State::plan:
       if (!choose_target(pose, t_s, false) && !choose_target(pose, t_s, true) &&
           !second_pass(pose, t_s)) {
-        // Enclosed: little free floor is reachable from where the robot started.
+        // Enclosed: little free floor is reachable from where the robot started, and never was
+        // from where it went (a map that ends with the start cut off by noise after a drive
+        // through the arena is not an enclosed start).
         const std::vector<size_t> from_start = source_cells(start_m_);
         const std::vector<double> dist =
             from_start.empty() ? std::vector<double>{} : map_->distances_from(from_start);
         start_area_m2_ = reached_area_m2(dist);
-        const bool enclosed = start_area_m2_ < options_.enclosed_area_m2;
+        const bool enclosed = start_area_m2_ < options_.enclosed_area_m2 &&
+                              most_reachable_m2_ < options_.enclosed_area_m2;
         if (!enclosed && reachable_area_m2_ < options_.enclosed_area_m2) {
           // Boxed in where it stands while the start is open: back off and look again.
           twist = fail_and_back_off(t_s);
@@ -405,6 +414,14 @@ nlohmann::json Explorer::report() const {
                        {"cluster_cells", t.cluster_cells},
                        {"outcome", t.outcome}});
   }
+  nlohmann::json reflexes = nlohmann::json::array();
+  for (const Reflex& r : reflex_log_) {
+    reflexes.push_back({{"t_s", r.t_s},
+                        {"at_m", {r.at_m.x(), r.at_m.y()}},
+                        {"pitch_deg", r.pitch_deg},
+                        {"roll_deg", r.roll_deg},
+                        {"spot_blocked", r.blocked}});
+  }
   return {{"end_reason", end_reason_},
           {"targets_chosen", selected_},
           {"frontiers_visited", visited_},
@@ -417,6 +434,7 @@ nlohmann::json Explorer::report() const {
           {"escapes", escapes_},
           {"second_pass", second_pass_},
           {"tilt_reflexes", reflexes_},
+          {"reflexes", reflexes},
           {"targets", targets}};
 }
 

@@ -43,7 +43,7 @@ struct ExplorationOptions {
   double escape_radius_m = 0.6;
   int max_failures = 8;  // targets given up in a row before exploration ends stuck
   // With no frontier left and less free floor than this reachable from where the robot
-  // started, the start is enclosed (m^2).
+  // started, and never more from where it went, the start is enclosed (m^2).
   double enclosed_area_m2 = 2.0;
   // Commanded to move this long with less than no_motion_m and 5 degrees of motion: the robot
   // cannot move.
@@ -55,9 +55,10 @@ struct ExplorationOptions {
   double max_pitch_deg = 25.0;
   double max_roll_deg = 12.0;
   double reflex_block_m = 0.3;  // radius of the spot kept clear, centred half a metre ahead
-  // Unless an obstacle the map holds lies within this of the robot's centre: then the robot
-  // clipped it (its corners reach 0.33 m), and blocking a spot beside it only cuts the way
-  // past it (a 0.3 m spot, inflated by the margin, closes a 1.2 m passage).
+  // Unless an obstacle or an inclined ramp the map holds lies within this of the robot's
+  // centre: then the robot clipped it (its corners reach 0.33 m; a ramp's side near its foot is
+  // a step too low for a drop, 8 cm at a fifth of the way up), and blocking a spot beside it
+  // only cuts the way past it (a 0.3 m spot, inflated by the margin, closes a 1.2 m passage).
   double reflex_known_m = 0.45;
   // Paths keep this far from obstacles and drops where they can (the traversability's
   // clearance_cost_m; 0: shortest paths).
@@ -121,8 +122,9 @@ class Explorer {
   double reached_area_m2(const std::vector<double>& distance_m) const;
   // The free cells within escape_radius_m of p (a robot boxed in by the map's margins).
   std::vector<size_t> free_cells_round(const Eigen::Vector2d& p) const;
-  // An obstacle cell of the map (a wall, or a spot blocked before) lies within radius_m of p.
-  bool obstacle_near(const Eigen::Vector2d& p, double radius_m) const;
+  // An obstacle cell (a wall, or a spot blocked before) or an inclined ramp's cell lies within
+  // radius_m of p: the map knows of something the robot may have tilted on.
+  bool tilt_source_near(const Eigen::Vector2d& p, double radius_m) const;
 
   ControllerParams controller_;
   ExplorationOptions options_;
@@ -136,6 +138,13 @@ class Explorer {
   };
   std::vector<Looked> looked_;
   std::vector<Eigen::Vector2d> bumped_m_;  // spots the tilt reflex keeps clear
+  struct Reflex {
+    double t_s;
+    Eigen::Vector2d at_m;
+    double pitch_deg, roll_deg;
+    bool blocked;  // a spot ahead kept clear
+  };
+  std::vector<Reflex> reflex_log_;  // the first kMaxTargets, for the report
   Eigen::Vector2d last_position_m_ = Eigen::Vector2d::Zero();
   int reflexes_ = 0;
   State state_ = State::spin;
@@ -158,6 +167,7 @@ class Explorer {
       replans_ = 0;
   double reachable_area_m2_ = 0.0;  // free floor reachable from the robot at the last plan
   double start_area_m2_ = 0.0;      // and from its start, when it ended for want of frontiers
+  double most_reachable_m2_ = 0.0;  // the most free floor reachable at any plan
   Eigen::Vector2d start_m_ = Eigen::Vector2d::Zero();
   std::vector<ExplorationTarget> targets_;
   static constexpr size_t kMaxTargets = 400;

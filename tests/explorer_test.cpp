@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
 #include "app/explorer.hpp"
 #include "mapping/frontiers.hpp"
 
@@ -180,6 +182,58 @@ TEST(Explorer, AnEnclosedStartEndsWithThatReason) {
   world.run(explorer, 300.0);
   ASSERT_TRUE(explorer.done());
   EXPECT_EQ(explorer.end_reason(), "start_enclosed") << explorer.report().dump(2);
+}
+
+TEST(Explorer, AStartCutOffOnlyAfterTheDriveIsNoEnclosedStart) {
+  // The maps join the whole room until the robot has looked at a frontier; from then on only a
+  // 1 m square round the start is free (noise, a drop's margin), and nothing is unknown.
+  FakeWorld world;
+  Explorer* seen_by = nullptr;
+  const auto source = [&](bool) {
+    if (!seen_by || seen_by->frontiers_visited() == 0) return world.map();
+    std::vector<CellKind> kind(world.spec.cell_count(), CellKind::obstacle);
+    for (int y = 1; y <= 10; ++y) {
+      for (int x = 1; x <= 10; ++x) kind[size_t(y) * 60 + size_t(x)] = CellKind::floor;
+    }
+    return map_of(world.spec, kind);
+  };
+  Explorer explorer(ControllerParams{}, ExplorationOptions{}, source);
+  seen_by = &explorer;
+  world.run(explorer, 600.0);
+  ASSERT_TRUE(explorer.done());
+  ASSERT_GE(explorer.frontiers_visited(), 1);
+  // Boxed in where it stands: it backs off and tries again until it gives up.
+  EXPECT_EQ(explorer.end_reason(), "stuck") << explorer.report().dump(2);
+}
+
+// A room the robot knows but for a corner far off (the explorer is on its way there), with an
+// inclined ramp 1 m square at x 4-5, y 2.5-3.5; the robot tilts at `at` facing +x. Returns
+// whether the reflex kept the spot ahead clear.
+bool reflex_blocks_spot(const Eigen::Vector2d& at) {
+  FakeWorld world;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 60; ++x) {
+      const size_t i = size_t(y) * 60 + size_t(x);
+      if (x >= 40 && x < 50 && y >= 25 && y < 35) world.truth[i] = CellKind::inclined_ramp;
+      if (x < 50 || y > 10) world.known[i] = world.truth[i];
+    }
+  }
+  Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return world.map(); });
+  world.run(explorer, 20.0);
+  EXPECT_FALSE(explorer.done()) << explorer.report().dump(2);
+  explorer.update(Pose2{at.x(), at.y(), 0.0}, 20.0, deg_to_rad(26.0), 0.0);
+  const nlohmann::json reflexes = explorer.report()["reflexes"];
+  EXPECT_EQ(reflexes.size(), 1u);
+  return !reflexes.empty() && reflexes[0]["spot_blocked"].get<bool>();
+}
+
+TEST(Explorer, TheTiltReflexBlocksNoSpotBesideARampOrWallTheMapHolds) {
+  // On open floor: a wall the map missed, kept clear.
+  EXPECT_TRUE(reflex_blocks_spot({1.5, 2.0}));
+  // 0.35 m from the ramp's side (a ramp's foot is a step too low for a drop), and from the
+  // wall stub at x 3: the robot clipped what the map holds, and a spot there cuts the way.
+  EXPECT_FALSE(reflex_blocks_spot({3.65, 3.0}));
+  EXPECT_FALSE(reflex_blocks_spot({4.5, 2.15}));
 }
 
 TEST(Explorer, ARobotThatCannotMoveEndsWithThatReason) {
