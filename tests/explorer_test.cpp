@@ -230,10 +230,11 @@ bool reflex_blocks_spot(const Eigen::Vector2d& at) {
 TEST(Explorer, TheTiltReflexBlocksNoSpotBesideARampOrWallTheMapHolds) {
   // On open floor: a wall the map missed, kept clear.
   EXPECT_TRUE(reflex_blocks_spot({1.5, 2.0}));
-  // 0.35 m from the ramp's side (a ramp's foot is a step too low for a drop), and from the
-  // wall stub at x 3: the robot clipped what the map holds, and a spot there cuts the way.
+  // 0.35 m from the ramp's side (a ramp's foot is a step too low for a drop) or 0.25 m from
+  // the wall stub at x 3: the robot clipped what the map holds, and a spot there cuts the way.
   EXPECT_FALSE(reflex_blocks_spot({3.65, 3.0}));
   EXPECT_FALSE(reflex_blocks_spot({4.5, 2.15}));
+  EXPECT_FALSE(reflex_blocks_spot({2.8, 1.0}));
 }
 
 TEST(Explorer, ARobotThatCannotMoveEndsWithThatReason) {
