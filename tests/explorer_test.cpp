@@ -119,7 +119,10 @@ struct FakeWorld {
       bool hidden = false;
       for (int s = 1; s < int(r / 0.05) && !hidden; ++s) {
         const Eigen::Vector2i cell = t.cell_of(c + d * (s * 0.05 / r));
-        hidden = t.index(cell) != i && truth[t.index(cell)] == CellKind::obstacle;
+        // The unicycle has no walls to stop it: backing off, it may leave the room, and a
+        // sight line from outside crosses ground off the map.
+        hidden =
+            !t.contains(cell) || (t.index(cell) != i && truth[t.index(cell)] == CellKind::obstacle);
       }
       if (!hidden) known[i] = truth[i];
     }
