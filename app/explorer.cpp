@@ -50,24 +50,14 @@ void Explorer::refresh_map(bool final_check) {
   map_ = maps_(final_check);
   ++refreshes_;
   for (const Eigen::Vector2d& b : bumped_m_) map_->mark_obstacle(b, options_.reflex_block_m);
+  if (narrow_) map_->set_robot_radius(map_->params().body_radius_m);
   map_->update_margins();
 }
 
 bool Explorer::tilt_source_near(const Eigen::Vector2d& p, double radius_m) const {
-  if (!map_) return false;
-  const int r = int(std::ceil(radius_m / map_->spec().resolution_m));
-  const Eigen::Vector2i c = map_->cell_of(p);
-  for (int dy = -r; dy <= r; ++dy) {
-    for (int dx = -r; dx <= r; ++dx) {
-      const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
-      if (!map_->contains(q) || (map_->centre_of(q) - p).norm() > radius_m) continue;
-      const CellKind k = map_->kind(map_->index(q));
-      if (k == CellKind::obstacle || k == CellKind::inclined_ramp) {
-        return true;
-      }
-    }
-  }
-  return false;
+  return map_ && map_->kind_within(p, radius_m, [](CellKind k) {
+    return k == CellKind::obstacle || k == CellKind::inclined_ramp;
+  });
 }
 
 std::vector<size_t> Explorer::free_cells_round(const Eigen::Vector2d& p) const {
@@ -86,6 +76,26 @@ std::vector<size_t> Explorer::free_cells_round(const Eigen::Vector2d& p) const {
 }
 
 bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
+  // Each target is planned with the robot's margins; where they leave it no frontier to reach
+  // (boxed in by them, or a doorway the noise at its walls' ends has closed behind it), with
+  // the body's, for that target only.
+  for (narrow_ = false;; narrow_ = true) {
+    if (choose_on_map(pose, t_s, final_check)) {
+      narrow_legs_ += narrow_;
+      return true;
+    }
+    if (narrow_ || !options_.narrow_escape) return false;
+    if (!boxed_ && (clusters_.empty() || !cut_off_from_start())) return false;
+  }
+}
+
+bool Explorer::cut_off_from_start() const {
+  const std::vector<size_t> from_start = source_cells(start_m_);
+  return !from_start.empty() &&
+         reached_area_m2(map_->distances_from(from_start)) > 2.0 * reachable_area_m2_;
+}
+
+bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
   const Eigen::Vector2d p(pose.x_m, pose.y_m);
   refresh_map(final_check);
   ignore_.resize(map_->spec().cell_count(), 0);
@@ -93,6 +103,7 @@ bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
   const std::vector<size_t> sources = source_cells(p);
   if (sources.empty()) {
     reachable_area_m2_ = 0.0;
+    boxed_ = true;
     return false;
   }
   std::vector<size_t> previous;
@@ -108,6 +119,9 @@ bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
       ++escapes_;
     }
   }
+  // Still boxed in: no target in the box, the body's margins first (choose_target).
+  boxed_ = reachable_area_m2_ < options_.enclosed_area_m2;
+  if (boxed_ && !narrow_ && options_.narrow_escape) return false;
   most_reachable_m2_ = std::max(most_reachable_m2_, reachable_area_m2_);
   score_frontiers(*map_, dist, options_.frontiers, clusters_);
   const int r = int(std::ceil(options_.give_up_radius_m / map_->spec().resolution_m));
@@ -256,13 +270,36 @@ Twist Explorer::drive_to(const Pose2& pose, const Eigen::Vector2d& target) const
   return twist;
 }
 
-Twist Explorer::fail_and_back_off(double t_s) {
+bool Explorer::clear_behind(const Pose2& pose) const {
+  if (!map_) return true;
+  // The strip the back-off sweeps: from the chassis' rear (0.25 m) to its travel past it, as
+  // wide as the wheels' track plus their width.
+  const Eigen::Vector2d back(-std::cos(pose.yaw_rad), -std::sin(pose.yaw_rad));
+  const Eigen::Vector2d side(-back.y(), back.x());
+  const double reach = 0.25 + options_.backoff_s * options_.backoff_speed_mps + 0.05;
+  for (double along = 0.0; along <= reach + 1e-9; along += 0.05) {
+    for (const double across : {-0.25, 0.0, 0.25}) {
+      const Eigen::Vector2i c =
+          map_->cell_of(Eigen::Vector2d(pose.x_m, pose.y_m) + along * back + across * side);
+      if (map_->contains(c) && map_->kind(map_->index(c)) == CellKind::obstacle) return false;
+    }
+  }
+  return true;
+}
+
+Twist Explorer::fail_and_back_off(double t_s, const Pose2& pose) {
   if (++failures_ > options_.max_failures) {
     finish("stuck");
     return Twist{};
   }
   state_ = State::backoff;
   until_s_ = t_s + options_.backoff_s;
+  // Backing into a wall the map holds climbs it rear first and tips the robot over: then it
+  // only waits out the back-off's time and plans again on the map as it then is.
+  if (!clear_behind(pose)) {
+    ++blind_backoffs_avoided_;
+    return Twist{};
+  }
   return Twist{-options_.backoff_speed_mps, 0.0};
 }
 
@@ -270,9 +307,20 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
   const Eigen::Vector2d p(pose.x_m, pose.y_m);
   last_position_m_ = p;
   Twist twist;
-  if (state_ != State::done && state_ != State::backoff &&
-      (std::abs(pitch_rad) > deg_to_rad(options_.max_pitch_deg) ||
-       std::abs(roll_rad) > deg_to_rad(options_.max_roll_deg))) {
+  const bool tilted = std::abs(pitch_rad) > deg_to_rad(options_.max_pitch_deg) ||
+                      std::abs(roll_rad) > deg_to_rad(options_.max_roll_deg);
+  // One reflex per tilt: until the robot is level again it backs off (or, tilted as it backed,
+  // plans from there) and drives its plan off the tilt, not a reflex (and a failure) a tick.
+  const bool new_tilt = tilted && !tilted_;
+  tilted_ = tilted;
+  if (state_ != State::done && new_tilt && state_ == State::backoff) {
+    // Backing into something (a ramp's side, a wall the map lacks): plan from here.
+    ++reflexes_;
+    if (reflex_log_.size() < kMaxTargets) {
+      reflex_log_.push_back({t_s, p, rad_to_deg(pitch_rad), rad_to_deg(roll_rad), false});
+    }
+    state_ = State::plan;
+  } else if (state_ != State::done && new_tilt) {
     // Tilting where the map said flat: back off, and keep clear of the spot ahead.
     ++reflexes_;
     const bool block = !tilt_source_near(p, options_.reflex_known_m);
@@ -285,7 +333,7 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
     }
     give_up_target("tilted");
     still_since_s_ = -1.0;
-    return fail_and_back_off(t_s);
+    return fail_and_back_off(t_s, pose);
   }
   switch (state_) {
     case State::done:
@@ -318,7 +366,7 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
                               most_reachable_m2_ < options_.enclosed_area_m2;
         if (!enclosed && reachable_area_m2_ < options_.enclosed_area_m2) {
           // Boxed in where it stands while the start is open: back off and look again.
-          twist = fail_and_back_off(t_s);
+          twist = fail_and_back_off(t_s, pose);
           break;
         }
         finish(enclosed ? "start_enclosed" : "explored");
@@ -353,7 +401,7 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
       if ((waypoint_m_ - p).norm() <= controller_.waypoint_tolerance_m) next_waypoint(p);
       if (t_s - leg_start_s_ > leg_budget_s_) {
         give_up_target("stuck");
-        twist = fail_and_back_off(t_s);
+        twist = fail_and_back_off(t_s, pose);
         break;
       }
       twist = drive_to(pose, waypoint_m_);
@@ -385,7 +433,7 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
         state_ = State::plan;
         break;
       }
-      twist.v_mps = -options_.backoff_speed_mps;
+      if (clear_behind(pose)) twist.v_mps = -options_.backoff_speed_mps;
       break;
   }
   // The watchdog: commanded to move, the robot must move or turn now and then.
@@ -432,8 +480,10 @@ nlohmann::json Explorer::report() const {
           {"reachable_area_m2", reachable_area_m2_},
           {"start_reachable_area_m2", start_area_m2_},
           {"escapes", escapes_},
+          {"narrow_legs", narrow_legs_},
           {"second_pass", second_pass_},
           {"tilt_reflexes", reflexes_},
+          {"backoffs_held", blind_backoffs_avoided_},
           {"reflexes", reflexes},
           {"targets", targets}};
 }

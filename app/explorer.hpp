@@ -41,6 +41,11 @@ struct ExplorationOptions {
   // Boxed in where it stands (less than enclosed_area_m2 reachable), the robot plans from
   // every free cell within this as well.
   double escape_radius_m = 0.6;
+  // With no frontier it can reach so while boxed in, or cut off from its start (a doorway
+  // closed behind it by the noise at its walls' ends), it plans the target with margins of the
+  // body's radius (the traversability's body_radius_m) in place of robot_radius_m, for that target
+  // only.
+  bool narrow_escape = true;
   int max_failures = 8;  // targets given up in a row before exploration ends stuck
   // With no frontier left and less free floor than this reachable from where the robot
   // started, and never more from where it went, the start is enclosed (m^2).
@@ -60,6 +65,11 @@ struct ExplorationOptions {
   // a step too low for a drop, 8 cm at a fifth of the way up), and blocking a spot beside it
   // only cuts the way past it (a 0.3 m spot, inflated by the margin, closes a 1.2 m passage).
   double reflex_known_m = 0.45;
+  // A victim the search has found is an obstacle of this radius in the map the explorer
+  // plans on, inflated by the robot's radius as any obstacle is (a lying one is 0.9 m long;
+  // the tracker places it within 0.1-0.4 m; a larger spot round a false one placed on a
+  // ramp's edge closes the ramp).
+  double victim_block_m = 0.3;
   // Paths keep this far from obstacles and drops where they can (the traversability's
   // clearance_cost_m; 0: shortest paths).
   double path_clearance_m = 0.45;
@@ -104,8 +114,14 @@ class Explorer {
   enum class State { spin, plan, drive, look, hold, backoff, done };
   void finish(const std::string& reason);
   void refresh_map(bool final_check);  // the map from the source, with the bumped spots
-  // Rebuilds the map; picks the best reachable frontier and its path (false: none).
+  // Rebuilds the map; picks the best reachable frontier and its path (false: none), with the
+  // robot's margins or, failing them, the body's (narrow_escape).
   bool choose_target(const Pose2& pose, double t_s, bool final_check);
+  // More than twice the free floor reachable from the robot is reachable from its start: the
+  // map has closed a way behind it.
+  bool cut_off_from_start() const;
+  // One try of that on the map as refresh_map() makes it (with the margins narrow_ says).
+  bool choose_on_map(const Pose2& pose, double t_s, bool final_check);
   // The shortest path from the robot to goal_cell_ on the current map, as points (false: none).
   bool plan_path(const Eigen::Vector2d& p);
   // Out of frontiers the first time: forgets the given-up ones and chooses again (false: none).
@@ -113,7 +129,9 @@ class Explorer {
   void next_waypoint(const Eigen::Vector2d& p);
   void give_up_target(const std::string& outcome);
   // One more failure in a row: backing off (its command), or the end (stuck) past max_failures.
-  Twist fail_and_back_off(double t_s);
+  Twist fail_and_back_off(double t_s, const Pose2& pose);
+  // No obstacle cell of the map lies in the strip a back-off from `pose` sweeps.
+  bool clear_behind(const Pose2& pose) const;
   void count_attempt();  // one more look at (or failed drive to) the current frontier
   bool target_still_open() const;
   Twist drive_to(const Pose2& pose, const Eigen::Vector2d& target) const;
@@ -147,6 +165,7 @@ class Explorer {
   std::vector<Reflex> reflex_log_;  // the first kMaxTargets, for the report
   Eigen::Vector2d last_position_m_ = Eigen::Vector2d::Zero();
   int reflexes_ = 0;
+  int blind_backoffs_avoided_ = 0;  // back-offs held still: a wall the map holds behind
   State state_ = State::spin;
   std::string end_reason_;
   // The current target.
@@ -159,6 +178,10 @@ class Explorer {
   // The spin: yaw turned so far, and the yaw at the last tick.
   double spun_rad_ = 0.0, last_yaw_rad_ = 0.0;
   bool spin_started_ = false;
+  bool narrow_ = false;  // the current target planned with the body's margins
+  bool boxed_ = false;   // less than enclosed_area_m2 reachable at the last plan
+  int narrow_legs_ = 0;
+  bool tilted_ = false;  // pitched or rolled past the reflex's limits at the last update
   bool second_pass_ = false;
   // The motion watchdog: where the robot was when it last moved, and how long since.
   Pose2 still_pose_;

@@ -451,6 +451,7 @@ MissionResult run_mission(const MissionOptions& options) {
           fill_unclassified(mapper->grid(), classes);
           TraversabilityParams params = options.topology.traversability;
           params.level_wheels_on_paths = true;
+          params.ramp_sides_are_drops = true;
           params.clearance_cost_m = options.exploration.path_clearance_m;
           TraversabilityMap map = TraversabilityMap::from_maps(mapper->grid(), classes, params);
           // What the camera has seen, before what the robot assumes.
@@ -461,6 +462,18 @@ MissionResult run_mission(const MissionOptions& options) {
             start_floor = map.floor_round(start_ground, options.exploration.start_radius_m);
           }
           map.assume_floor(*start_floor, start_ground.z());
+          // A victim found is not driven over: where the map takes its body for ground (the
+          // segmentation labels one lying down an inclined ramp, with sides a wheel climbs),
+          // not where it holds it already (a sitting one stands as high as a wall).
+          if (victims) {
+            const double r = options.exploration.victim_block_m;
+            for (const Eigen::Vector3d& v : victims->found_positions()) {
+              if (!map.kind_within(v.head<2>(), r,
+                                   [](CellKind k) { return k == CellKind::obstacle; })) {
+                map.mark_obstacle(v.head<2>(), r);
+              }
+            }
+          }
           return map;
         });
     sim.set_driver(

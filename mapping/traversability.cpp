@@ -91,6 +91,18 @@ void TraversabilityMap::smooth_noise() {
   }
 }
 
+int TraversabilityMap::ramp_cells_round(size_t i) const {
+  const Eigen::Vector2i c = cell_at(i);
+  int n = 0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
+      n += contains(q) && kind_[index(q)] == CellKind::inclined_ramp;
+    }
+  }
+  return n;
+}
+
 bool TraversabilityMap::at_drop(int x, int y, const std::vector<float>& median) const {
   const size_t i = index({x, y});
   const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
@@ -99,7 +111,16 @@ bool TraversabilityMap::at_drop(int x, int y, const std::vector<float>& median) 
     if (!contains(c)) continue;
     const size_t j = index(c);
     if (walkable(kind_[j])) {
-      if (std::abs(median[i] - median[j]) > params_.max_step_m) return true;
+      const double step = std::abs(median[i] - median[j]);
+      if (step > params_.max_step_m) return true;
+      const bool ramp_i = kind_[i] == CellKind::inclined_ramp,
+                 ramp_j = kind_[j] == CellKind::inclined_ramp;
+      const size_t ramp = ramp_i ? i : j;
+      if (params_.ramp_sides_are_drops && ramp_i != ramp_j && step > 0.5 * spec_.resolution_m &&
+          ramp_cells_round(ramp) >= 6 && slope_of(ramp).norm() > 0.5 * spec_.resolution_m &&
+          !along_slope(ramp, dx[k], dy[k])) {
+        return true;
+      }
     } else if (kind_[j] == CellKind::unknown && median[i] > params_.max_step_m &&
                level_neighbours(c.x(), c.y(), median[i]) <= 4) {
       return true;  // the unseen ground below a raised surface's edge (not a hole in it)
@@ -356,6 +377,13 @@ bool TraversabilityMap::level_across(size_t i, const Eigen::Vector2d& offset_m) 
 
 bool TraversabilityMap::along_slope(size_t i, int dx, int dy) const {
   if (kind_[i] != CellKind::inclined_ramp) return true;
+  const Eigen::Vector2d g = slope_of(i);
+  if (g.norm() < 1e-6) return false;  // a ramp cell whose slope cannot be told: not driven over
+  const double cos_angle = std::abs(g.x() * dx + g.y() * dy) / (g.norm() * std::hypot(dx, dy));
+  return cos_angle >= std::cos(deg_to_rad(30.0));
+}
+
+Eigen::Vector2d TraversabilityMap::slope_of(size_t i) const {
   // The surface's gradient over 3 cells either way (0.6 m: the voxel layers of a 15.8 deg
   // ramp step every 0.36 m), from walkable cells only.
   const Eigen::Vector2i cell = cell_at(i);
@@ -370,10 +398,7 @@ bool TraversabilityMap::along_slope(size_t i, int dx, int dy) const {
   float a = 0, b = 0, c = 0, d = 0;
   const double gx = height(x + kSpan, y, a) && height(x - kSpan, y, b) ? double(a - b) : 0.0;
   const double gy = height(x, y + kSpan, c) && height(x, y - kSpan, d) ? double(c - d) : 0.0;
-  const double g = std::hypot(gx, gy);
-  if (g < 1e-6) return false;  // a ramp cell whose slope cannot be told: not driven over
-  const double cos_angle = std::abs(gx * dx + gy * dy) / (g * std::hypot(dx, dy));
-  return cos_angle >= std::cos(deg_to_rad(30.0));
+  return {gx, gy};
 }
 
 bool TraversabilityMap::level_round(size_t i) const {

@@ -42,6 +42,14 @@ struct TraversabilityParams {
   // the other stays below: the robot rolls over; the graph's edges are checked by
   // segment_drivable instead); and on inclined ramps moves run up or down the slope.
   bool level_wheels_on_paths = false;
+  // An inclined ramp's side is a drop where the ramp stands a voxel layer or more above the
+  // ground beside it, not only past max_step_m: near its foot the side is a step of 5-12 cm
+  // that a wheel or a corner of the chassis climbs when a path runs along it (the robot
+  // pitched 25 deg there and hung on it, high-centred). Its bottom edge, met along the slope,
+  // stays open, and so do labels of noise: ramp cells with fewer than 6 of the 3 x 3 block
+  // round them on the ramp, or with no rise of a voxel layer over 0.6 m (floor the network
+  // took for a ramp).
+  bool ramp_sides_are_drops = false;
   // Paths keep away from obstacles and drops: a move onto a cell nearer than clearance_cost_m
   // to one costs its length times 1 + clearance_cost_weight * (1 - distance / clearance_cost_m)
   // (0: off, paths are shortest). The margin of robot_radius_m lets a path pass a wall's end
@@ -104,6 +112,12 @@ class TraversabilityMap {
   void mark_obstacle(const Eigen::Vector2d& p_m, double radius_m);
   // The blocked mask from the cells as they now are (the obstacles' and drops' margins).
   void update_margins();
+  // Margins of this radius from the next update_margins() on (a way out of a spot the
+  // robot_radius_m margins box it in: the body's own radius, corners not kept clear).
+  void set_robot_radius(double radius_m) {
+    params_.robot_radius_m = radius_m;
+    margins_stale_ = true;
+  }
 
   const CellSpec& spec() const { return spec_; }
   const TraversabilityParams& params() const { return params_; }
@@ -120,6 +134,22 @@ class TraversabilityMap {
   }
   Eigen::Vector2d centre_of(size_t i) const { return centre_of(cell_at(i)); }
   CellKind kind(size_t i) const { return kind_[i]; }
+  // Some cell whose centre lies within radius_m of p (world x, y) is of a kind `wanted`
+  // accepts.
+  template <typename Wanted>
+  bool kind_within(const Eigen::Vector2d& p_m, double radius_m, Wanted&& wanted) const {
+    const int r = int(std::ceil(radius_m / spec_.resolution_m));
+    const Eigen::Vector2i c = cell_of(p_m);
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
+        if (contains(q) && (centre_of(q) - p_m).norm() <= radius_m && wanted(kind_[index(q)])) {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
   float surface_z_m(size_t i) const { return surface_z_[i]; }
   // The robot's centre may stand here: walkable, no obstacle or drop within the robot's
   // radius, no unknown cell within unknown_radius_m.
@@ -170,6 +200,9 @@ class TraversabilityMap {
   // Off inclined ramps always; on one, when the move (dx, dy) runs within 30 degrees of the
   // slope, up or down: a ramp is driven straight, never across.
   bool along_slope(size_t i, int dx, int dy) const;
+  // The rise of the surface over 3 cells either way of cell i, in x and in y (m; a component
+  // is 0 where a cell it needs is not walkable).
+  Eigen::Vector2d slope_of(size_t i) const;
   // Dijkstra from the sources over the moves of for_each_move into dist and previous, until
   // stop(cell) says so for a cell taken from the queue; returns that cell, or SIZE_MAX.
   template <typename Stop>
@@ -179,6 +212,9 @@ class TraversabilityMap {
   // within a step, diagonals only with both cells beside them free.
   template <typename Visit>
   void for_each_move(size_t i, Visit&& visit) const;
+  // Inclined-ramp cells in the 3 x 3 block round cell i (a ramp's side has 6; a lone label of
+  // noise on the floor 1 to 3).
+  int ramp_cells_round(size_t i) const;
   // How many of the cell's 8 neighbours are walkable within a step of height z.
   int level_neighbours(int x, int y, float z) const;
   // Per walkable cell, the median surface of the walkable cells of its 3 x 3 block (where it
@@ -187,7 +223,8 @@ class TraversabilityMap {
   // Cells more than a step from that median (a mislabelled or noisy voxel's column) take it.
   void smooth_noise();
   // A walkable cell beside a drop: a 4-neighbour whose median surface is more than max_step_m
-  // from its own, or an unknown 4-neighbour of a raised surface that is not a hole in it.
+  // from its own (with ramp_sides_are_drops, a layer or more across an inclined ramp's side),
+  // or an unknown 4-neighbour of a raised surface that is not a hole in it.
   bool at_drop(int x, int y, const std::vector<float>& median) const;
   // blocked_, checked current: a mark since the last update_margins() throws.
   const std::vector<std::uint8_t>& blocked() const {

@@ -240,6 +240,48 @@ TEST(Explorer, TheTiltReflexBlocksNoSpotBesideARampOrWallTheMapHolds) {
   EXPECT_FALSE(reflex_blocks_spot({2.8, 1.0}));
 }
 
+TEST(Explorer, BoxedInByTheMarginsItPlansWithTheBodysOwn) {
+  // Walls round the start, 1.4 m a side, with a 0.6 m door at x 0.5-1.1 in the north one: the
+  // robot's margins (0.3 m) close it, the body's (0.25 m) leave it a way out.
+  const auto explore = [](bool narrow_escape) {
+    FakeWorld world(true);
+    for (int x = 5; x <= 10; ++x) world.truth[size_t(14) * 60 + size_t(x)] = CellKind::floor;
+    ExplorationOptions options;
+    options.narrow_escape = narrow_escape;
+    Explorer explorer(ControllerParams{}, options, [&](bool) { return world.map(); });
+    world.run(explorer, 600.0);
+    EXPECT_TRUE(explorer.done());
+    return std::make_pair(explorer.report(), world.coverage());
+  };
+  const auto [boxed, boxed_coverage] = explore(false);
+  // Held in the box: it backs off and looks again until it gives up.
+  EXPECT_EQ(boxed["end_reason"], "stuck") << boxed.dump(2);
+  const auto [out, coverage] = explore(true);
+  EXPECT_EQ(out["end_reason"], "explored") << out.dump(2);
+  EXPECT_GE(out["narrow_legs"].get<int>(), 1);
+  EXPECT_GT(coverage, boxed_coverage + 0.5);
+}
+
+TEST(Explorer, ATiltHeldForManyTicksIsOneReflex) {
+  FakeWorld world;
+  Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return world.map(); });
+  world.run(explorer, 20.0);
+  ASSERT_FALSE(explorer.done());
+  // Half a second tilted, as a wheel up a ramp's side holds the robot: one reflex, one failure
+  // (a reflex a tick made the eight failures that end the exploration stuck within 0.2 s).
+  const double dt = 1.0 / 30.0;
+  double t = 20.0;
+  for (int tick = 0; tick < 15; ++tick, t += dt) {
+    explorer.update(world.pose, t, deg_to_rad(26.0), 0.0);
+  }
+  EXPECT_EQ(explorer.report()["tilt_reflexes"], 1);
+  EXPECT_FALSE(explorer.done()) << explorer.report().dump(2);
+  // Level again, then a new tilt: a second one.
+  explorer.update(world.pose, t, 0.0, 0.0);
+  explorer.update(world.pose, t + dt, 0.0, deg_to_rad(13.0));
+  EXPECT_EQ(explorer.report()["tilt_reflexes"], 2);
+}
+
 TEST(Explorer, ARobotThatCannotMoveEndsWithThatReason) {
   FakeWorld world;
   world.can_move = false;

@@ -370,6 +370,51 @@ TEST(Traversability, DrivesClearOfRampAndPlatformSides) {
   EXPECT_TRUE(noisy.free_at({2.05, 3.55}));
 }
 
+TEST(Traversability, ARampsSideIsADropOnlyWhereItStandsALayerAboveTheFloor) {
+  // A ramp up the x axis over x 1.0-3.0, y 1.0-3.0 from the floor's layer (0.1 m per 0.4 m):
+  // a layer above the floor beside it over x 1.4-1.8, a step the default map lets a path run
+  // along (a wheel or the chassis' corner climbs it); and a flat patch a layer high over
+  // x 1.0-3.0, y 3.6-4.4 labelled inclined ramp.
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(40, 50);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int y = 10; y < 30; ++y) {
+    for (int x = 10; x < 30; ++x) {
+      z[size_t(y) * 40 + size_t(x)] = 0.1f * float((x - 10) / 4);
+      kind[size_t(y) * 40 + size_t(x)] = CellKind::inclined_ramp;
+    }
+  }
+  for (int y = 36; y < 44; ++y) {
+    for (int x = 10; x < 30; ++x) {
+      z[size_t(y) * 40 + size_t(x)] = 0.1f;
+      kind[size_t(y) * 40 + size_t(x)] = CellKind::inclined_ramp;
+    }
+  }
+  TraversabilityParams params;
+  const TraversabilityMap plain(spec, kind, z, params);
+  params.ramp_sides_are_drops = true;
+  const TraversabilityMap sides(spec, kind, z, params);
+  const double beside = 1.0 - 0.5 * params.robot_radius_m;  // the floor within the margin
+  EXPECT_TRUE(plain.free_at({1.45, beside}));
+  EXPECT_FALSE(sides.free_at({1.45, beside}));
+  EXPECT_FALSE(sides.free_at({1.45, 1.05}));  // nor the ramp's own edge
+  // At its foot, in the floor's layer, the side is no step: open either way.
+  EXPECT_TRUE(sides.free_at({1.15, beside}));
+  // Its foot, met along the slope, stays open, and the way up the middle with it.
+  EXPECT_TRUE(sides.free_at({0.95, 2.05}));
+  EXPECT_GT(sides.shortest_path_m({0.5, 2.05}, {2.55, 2.05}), 0.0);
+  // The flat patch's edge, away from its corners, rises across the edge, as a ramp's foot
+  // does: no side there. (Within 0.3 m of a corner the rise runs diagonally and the corner is
+  // taken for a side: a lying victim, which the network labels so, is left to the explorer's
+  // own mark, ExplorationOptions::victim_block_m.)
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(2.05, 3.45), Eigen::Vector2d(2.05, 3.65)}) {
+    EXPECT_TRUE(plain.free_at(p)) << p.transpose();
+    EXPECT_TRUE(sides.free_at(p)) << p.transpose();
+  }
+  EXPECT_FALSE(sides.free_at({2.75, 3.45}));
+}
+
 // Integrates a unicycle under the navigator's commands; returns the end pose.
 Pose2 drive(Navigator& nav, Pose2 pose, double seconds, bool stuck = false) {
   const double dt = 1.0 / 30.0;
