@@ -297,7 +297,7 @@ Twist Explorer::fail_and_back_off(double t_s, const Pose2& pose) {
   // Backing into a wall the map holds climbs it rear first and tips the robot over: then it
   // only waits out the back-off's time and plans again on the map as it then is.
   if (!clear_behind(pose)) {
-    ++blind_backoffs_avoided_;
+    ++backoffs_held_;
     return Twist{};
   }
   return Twist{-options_.backoff_speed_mps, 0.0};
@@ -483,7 +483,7 @@ nlohmann::json Explorer::report() const {
           {"narrow_legs", narrow_legs_},
           {"second_pass", second_pass_},
           {"tilt_reflexes", reflexes_},
-          {"backoffs_held", blind_backoffs_avoided_},
+          {"backoffs_held", backoffs_held_},
           {"reflexes", reflexes},
           {"targets", targets}};
 }

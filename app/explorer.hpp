@@ -165,7 +165,7 @@ class Explorer {
   std::vector<Reflex> reflex_log_;  // the first kMaxTargets, for the report
   Eigen::Vector2d last_position_m_ = Eigen::Vector2d::Zero();
   int reflexes_ = 0;
-  int blind_backoffs_avoided_ = 0;  // back-offs held still: a wall the map holds behind
+  int backoffs_held_ = 0;  // back-offs held still: a wall the map holds behind
   State state_ = State::spin;
   std::string end_reason_;
   // The current target.
