@@ -85,14 +85,17 @@ bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
       return true;
     }
     if (narrow_ || !options_.narrow_escape) return false;
-    if (!boxed_ && (clusters_.empty() || !cut_off_from_start())) return false;
+    if (!boxed_in() && (clusters_.empty() || !cut_off_from_start())) return false;
   }
 }
 
-bool Explorer::cut_off_from_start() const {
+double Explorer::start_reachable_m2() const {
   const std::vector<size_t> from_start = source_cells(start_m_);
-  return !from_start.empty() &&
-         reached_area_m2(map_->distances_from(from_start)) > 2.0 * reachable_area_m2_;
+  return from_start.empty() ? 0.0 : reached_area_m2(map_->distances_from(from_start));
+}
+
+bool Explorer::cut_off_from_start() const {
+  return start_reachable_m2() > 2.0 * reachable_area_m2_;
 }
 
 bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
@@ -103,7 +106,6 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
   const std::vector<size_t> sources = source_cells(p);
   if (sources.empty()) {
     reachable_area_m2_ = 0.0;
-    boxed_ = true;
     return false;
   }
   std::vector<size_t> previous;
@@ -120,8 +122,7 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
     }
   }
   // Still boxed in: no target in the box, the body's margins first (choose_target).
-  boxed_ = reachable_area_m2_ < options_.enclosed_area_m2;
-  if (boxed_ && !narrow_ && options_.narrow_escape) return false;
+  if (boxed_in() && !narrow_ && options_.narrow_escape) return false;
   most_reachable_m2_ = std::max(most_reachable_m2_, reachable_area_m2_);
   score_frontiers(*map_, dist, options_.frontiers, clusters_);
   const int r = int(std::ceil(options_.give_up_radius_m / map_->spec().resolution_m));
@@ -358,13 +359,10 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
         // Enclosed: little free floor is reachable from where the robot started, and never was
         // from where it went (a map that ends with the start cut off by noise after a drive
         // through the arena is not an enclosed start).
-        const std::vector<size_t> from_start = source_cells(start_m_);
-        const std::vector<double> dist =
-            from_start.empty() ? std::vector<double>{} : map_->distances_from(from_start);
-        start_area_m2_ = reached_area_m2(dist);
+        start_area_m2_ = start_reachable_m2();
         const bool enclosed = start_area_m2_ < options_.enclosed_area_m2 &&
                               most_reachable_m2_ < options_.enclosed_area_m2;
-        if (!enclosed && reachable_area_m2_ < options_.enclosed_area_m2) {
+        if (!enclosed && boxed_in()) {
           // Boxed in where it stands while the start is open: back off and look again.
           twist = fail_and_back_off(t_s, pose);
           break;

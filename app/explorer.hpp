@@ -120,6 +120,10 @@ class Explorer {
   // More than twice the free floor reachable from the robot is reachable from its start: the
   // map has closed a way behind it.
   bool cut_off_from_start() const;
+  // Free floor the current map joins to the start (m^2).
+  double start_reachable_m2() const;
+  // Less than enclosed_area_m2 reachable at the last plan.
+  bool boxed_in() const { return reachable_area_m2_ < options_.enclosed_area_m2; }
   // One try of that on the map as refresh_map() makes it (with the margins narrow_ says).
   bool choose_on_map(const Pose2& pose, double t_s, bool final_check);
   // The shortest path from the robot to goal_cell_ on the current map, as points (false: none).
@@ -179,7 +183,6 @@ class Explorer {
   double spun_rad_ = 0.0, last_yaw_rad_ = 0.0;
   bool spin_started_ = false;
   bool narrow_ = false;  // the current target planned with the body's margins
-  bool boxed_ = false;   // less than enclosed_area_m2 reachable at the last plan
   int narrow_legs_ = 0;
   bool tilted_ = false;  // pitched or rolled past the reflex's limits at the last update
   bool second_pass_ = false;

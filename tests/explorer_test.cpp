@@ -267,11 +267,13 @@ TEST(Explorer, ATiltHeldForManyTicksIsOneReflex) {
   Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return world.map(); });
   world.run(explorer, 20.0);
   ASSERT_FALSE(explorer.done());
-  // Half a second tilted, as a wheel up a ramp's side holds the robot: one reflex, one failure
-  // (a reflex a tick made the eight failures that end the exploration stuck within 0.2 s).
+  // Tilted for a second longer than a back-off, as a wheel up a ramp's side holds the robot:
+  // one reflex, one failure (a reflex a tick made the eight failures that end the exploration
+  // stuck within 0.2 s; one each time a back-off ended still tilted, one more).
   const double dt = 1.0 / 30.0;
   double t = 20.0;
-  for (int tick = 0; tick < 15; ++tick, t += dt) {
+  const int ticks = int((ExplorationOptions{}.backoff_s + 1.0) / dt);
+  for (int tick = 0; tick < ticks; ++tick, t += dt) {
     explorer.update(world.pose, t, deg_to_rad(26.0), 0.0);
   }
   EXPECT_EQ(explorer.report()["tilt_reflexes"], 1);
