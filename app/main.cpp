@@ -108,6 +108,10 @@ int main(int argc, char** argv) {
       ->add_option("--explore-budget", mission.exploration.budget_s,
                    "Simulated seconds the exploration may take (0: 300 s + 2 s per m^2)")
       ->check(CLI::NonNegativeNumber);
+  mission_cmd->add_flag("--fitted-ramp-slopes", mission.topology.traversability.fitted_ramp_slopes,
+                        "Ramps' slopes from a plane fitted to their cells (TraversabilityParams)");
+  mission_cmd->add_flag("--locate-support", mission.victims.locate.follow_support,
+                        "Victims placed without the surface they are seen over (LocateOptions)");
   mission_cmd->add_flag("--steer-by-truth", mission.steer_by_ground_truth,
                         "Steer by the true pose instead of wheel odometry");
   bool no_depth_noise = false;

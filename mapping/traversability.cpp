@@ -378,27 +378,57 @@ bool TraversabilityMap::level_across(size_t i, const Eigen::Vector2d& offset_m) 
 bool TraversabilityMap::along_slope(size_t i, int dx, int dy) const {
   if (kind_[i] != CellKind::inclined_ramp) return true;
   const Eigen::Vector2d g = slope_of(i);
-  if (g.norm() < 1e-6) return false;  // a ramp cell whose slope cannot be told: not driven over
+  if (!params_.fitted_ramp_slopes) {
+    if (g.norm() < 1e-6) return false;  // a ramp cell whose slope cannot be told: not driven
+  } else if (g.norm() <= 0.5 * spec_.resolution_m) {
+    // Rising less than a voxel layer over 0.6 m: level ground the network took for a ramp (a
+    // platform's top often is), driven in any direction.
+    return true;
+  }
   const double cos_angle = std::abs(g.x() * dx + g.y() * dy) / (g.norm() * std::hypot(dx, dy));
   return cos_angle >= std::cos(deg_to_rad(30.0));
 }
 
 Eigen::Vector2d TraversabilityMap::slope_of(size_t i) const {
-  // The surface's gradient over 3 cells either way (0.6 m: the voxel layers of a 15.8 deg
-  // ramp step every 0.36 m), from walkable cells only.
   const Eigen::Vector2i cell = cell_at(i);
-  const int x = cell.x(), y = cell.y();
-  const auto height = [&](int u, int v, float& z) {
-    const Eigen::Vector2i c(u, v);
-    if (!contains(c) || !walkable(kind_[index(c)])) return false;
-    z = surface_z_[index(c)];
-    return true;
-  };
   constexpr int kSpan = 3;
-  float a = 0, b = 0, c = 0, d = 0;
-  const double gx = height(x + kSpan, y, a) && height(x - kSpan, y, b) ? double(a - b) : 0.0;
-  const double gy = height(x, y + kSpan, c) && height(x, y - kSpan, d) ? double(c - d) : 0.0;
-  return {gx, gy};
+  if (!params_.fitted_ramp_slopes) {
+    // The difference of the walkable cells 3 either way (0.6 m: the voxel layers of a 15.8
+    // deg ramp step every 0.36 m).
+    const int x = cell.x(), y = cell.y();
+    const auto height = [&](int u, int v, float& z) {
+      const Eigen::Vector2i c(u, v);
+      if (!contains(c) || !walkable(kind_[index(c)])) return false;
+      z = surface_z_[index(c)];
+      return true;
+    };
+    float a = 0, b = 0, c = 0, d = 0;
+    const double gx = height(x + kSpan, y, a) && height(x - kSpan, y, b) ? double(a - b) : 0.0;
+    const double gy = height(x, y + kSpan, c) && height(x, y - kSpan, d) ? double(c - d) : 0.0;
+    return {gx, gy};
+  }
+  // The plane fitted (least squares) to the cells of i's kind within 3 cells either way
+  // (7 x 7): the layers' edges run a cell or two ragged, and the difference above turns 45 deg
+  // wherever one of its two cells sits across an edge. Cells of i's kind only: the floor beside
+  // a ramp's side would tilt the plane across the ramp.
+  double n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0;
+  for (int dy = -kSpan; dy <= kSpan; ++dy) {
+    for (int dx = -kSpan; dx <= kSpan; ++dx) {
+      const Eigen::Vector2i c(cell.x() + dx, cell.y() + dy);
+      if (!contains(c) || kind_[index(c)] != kind_[i]) continue;
+      const double z = surface_z_[index(c)];
+      n += 1, sx += dx, sy += dy, sz += z;
+      sxx += dx * dx, sxy += dx * dy, syy += dy * dy, sxz += dx * z, syz += dy * z;
+    }
+  }
+  if (n < 3) return Eigen::Vector2d::Zero();
+  // Centred sums: the plane's gradient solves [cxx cxy; cxy cyy] g = [cxz; cyz].
+  const double cxx = sxx - sx * sx / n, cxy = sxy - sx * sy / n, cyy = syy - sy * sy / n;
+  const double cxz = sxz - sx * sz / n, cyz = syz - sy * sz / n;
+  const double det = cxx * cyy - cxy * cxy;
+  if (det < 1e-9 * std::max(1.0, cxx * cyy)) return Eigen::Vector2d::Zero();
+  const Eigen::Vector2d per_cell((cyy * cxz - cxy * cyz) / det, (cxx * cyz - cxy * cxz) / det);
+  return 2.0 * kSpan * per_cell;  // the rise over 3 cells either way, as above
 }
 
 bool TraversabilityMap::level_round(size_t i) const {

@@ -50,6 +50,13 @@ struct TraversabilityParams {
   // round them on the ramp, or with no rise of a voxel layer over 0.6 m (floor the network
   // took for a ramp).
   bool ramp_sides_are_drops = false;
+  // An inclined ramp's slope (for the two rules above) from the plane fitted to its cells
+  // within 0.3 m, and ramp cells whose plane rises less than a voxel layer over 0.6 m taken
+  // for level ground (any move); off: the difference of two cells 0.3 m either way, which
+  // turns 45 deg across a voxel layer's ragged edge (no path up the large arena's corridor
+  // bridge; `rescue mission --fitted-ramp-slopes`). Off by default: on, 3 of the small
+  // arena's 6 explorations (seeds 1-6) tipped over (README "Exploration").
+  bool fitted_ramp_slopes = false;
   // Paths keep away from obstacles and drops: a move onto a cell nearer than clearance_cost_m
   // to one costs its length times 1 + clearance_cost_weight * (1 - distance / clearance_cost_m)
   // (0: off, paths are shortest). The margin of robot_radius_m lets a path pass a wall's end
@@ -198,10 +205,13 @@ class TraversabilityMap {
   // where walkable, within max_step_m of i's surface.
   bool level_across(size_t i, const Eigen::Vector2d& offset_m) const;
   // Off inclined ramps always; on one, when the move (dx, dy) runs within 30 degrees of the
-  // slope, up or down: a ramp is driven straight, never across.
+  // slope, up or down: a ramp is driven straight, never across. With fitted_ramp_slopes, ramp
+  // cells whose slope rises less than a voxel layer over 0.6 m are level ground: any move.
   bool along_slope(size_t i, int dx, int dy) const;
-  // The rise of the surface over 3 cells either way of cell i, in x and in y (m; a component
-  // is 0 where a cell it needs is not walkable).
+  // The rise of the surface over 3 cells either way of cell i, in x and in y (m): the
+  // difference of the walkable cells there (a component 0 where one is not walkable), or with
+  // fitted_ramp_slopes from the plane fitted to the cells of its kind round it (zero where too
+  // few are).
   Eigen::Vector2d slope_of(size_t i) const;
   // Dijkstra from the sources over the moves of for_each_move into dist and previous, until
   // stop(cell) says so for a cell taken from the queue; returns that cell, or SIZE_MAX.

@@ -31,6 +31,17 @@ struct LocateOptions {
   double extent_quantile = 0.02;
   // The figure's centre lies about this far behind its visible surface (m, horizontally).
   double surface_to_centre_m = 0.1;
+  // With follow_support, the surface the figure lies on or is seen over (floor, a ramp, a
+  // platform's edge in front of it), followed up each column from support_start_share of the
+  // box's height below it: while each support_step_m of it rises at most support_max_slope per
+  // metre and no row jumps more than support_jump_m, it is that surface, not the figure. Off
+  // by default (`rescue mission --locate-support`): with it the small arena's explorations,
+  // which keep clear of the victims found, covered less (README "Victim search").
+  bool follow_support = false;
+  double support_step_m = 0.03;
+  double support_start_share = 0.15;
+  double support_max_slope = 0.6;
+  double support_jump_m = 0.2;
 };
 
 struct Location {
@@ -41,8 +52,11 @@ struct Location {
 
 // Places a detection (box in the depth image's pixels) in the world: the valid depth pixels in
 // the box's centre are back-projected through T_world_camera; those just above the lowest
-// (the floor around the victim) are dropped, and so are those about as far as what the strip
-// just above the box shows (a wall behind the figure); the densest band_m of the rest's ranges is
+// (the floor around the victim) are dropped, with follow_support so is the surface that runs up
+// into the box from below it (the floor in front, or a ramp's or platform's edge the figure is
+// seen over), and so
+// are those about as far as what the strip just above the box shows (a wall behind the
+// figure); the densest band_m of the rest's ranges is
 // the victim (occluders in front and walls behind are other bands), and the middle of its visible
 // extent (horizontally, along the view and across it), pushed back by surface_to_centre_m
 // along the view, is the victim's position. The extent, not the centroid: an upright torso

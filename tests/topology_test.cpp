@@ -413,6 +413,47 @@ TEST(Traversability, ARampsSideIsADropOnlyWhereItStandsALayerAboveTheFloor) {
     EXPECT_TRUE(sides.free_at(p)) << p.transpose();
   }
   EXPECT_FALSE(sides.free_at({2.75, 3.45}));
+  // With slopes fitted to the ramp's cells the patch rises nowhere: no side at its corners
+  // either, and the ramp's sides and foot as before.
+  params.fitted_ramp_slopes = true;
+  const TraversabilityMap fitted(spec, kind, z, params);
+  for (const Eigen::Vector2d& p :
+       {Eigen::Vector2d(2.05, 3.45), Eigen::Vector2d(2.75, 3.45), Eigen::Vector2d(2.95, 3.65),
+        Eigen::Vector2d(1.15, beside), Eigen::Vector2d(0.95, 2.05)}) {
+    EXPECT_TRUE(fitted.free_at(p)) << p.transpose();
+  }
+  EXPECT_FALSE(fitted.free_at({1.45, beside}));
+}
+
+// A ramp as the metric map draws it: voxel layers 0.1 m apart whose edges run a cell or two
+// ragged across it. Paths that keep the wheels level run up a ramp along its slope only; the
+// slope read off two cells 3 either way (the default) turns 45 degrees where one sits across a
+// ragged edge, and no path gets past the foot (the large arena's corridor bridge); fitted to
+// the ramp's cells (fitted_ramp_slopes), it does.
+TEST(Traversability, APathRunsUpARampWhoseLayersHaveRaggedEdges) {
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(50, 30);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  const int ragged[] = {0, 1, 0, 2, 1, 0, 1, 2, 0, 1, 1, 0};
+  for (int y = 9; y < 21; ++y) {     // the ramp: y 0.9-2.1, as wide as the study's
+    for (int x = 10; x < 50; ++x) {  // up the x axis from x 1.0, a platform from x 2.4
+      const size_t i = size_t(y) * 50 + size_t(x);
+      z[i] = x < 24 ? 0.1f * float(std::min(3, (x - 10 + ragged[y - 9]) / 4)) : 0.4f;
+      kind[i] = x < 24 ? CellKind::inclined_ramp : CellKind::flat_ramp;
+    }
+  }
+  TraversabilityParams params;
+  params.level_wheels_on_paths = true;
+  params.ramp_sides_are_drops = true;
+  const TraversabilityMap differences(spec, kind, z, params);
+  EXPECT_LT(differences.shortest_path_m({0.5, 1.5}, {3.5, 1.5}), 0.0);  // the defect
+  params.fitted_ramp_slopes = true;
+  const TraversabilityMap map(spec, kind, z, params);
+  EXPECT_GT(map.shortest_path_m({0.5, 1.5}, {3.5, 1.5}), 2.9);
+  // And never across it: from its middle to the floor beside it only back down its foot.
+  const double down = map.shortest_path_m({1.85, 1.5}, {1.85, 0.25});
+  EXPECT_TRUE(down < 0 || down > 1.8) << down;
 }
 
 // Integrates a unicycle under the navigator's commands; returns the end pose.

@@ -41,15 +41,18 @@ struct FirstView {
   Box2 box;
 };
 
-FirstView first_view(const std::string& arena_text) {
+// `moved` moves the robot's body before the view (a start the arena file cannot give: on a
+// platform).
+FirstView first_view(const std::string& arena_text,
+                     const Transform& moved = Transform::Identity()) {
   const Arena arena = parse_arena(arena_text, "v");
   RobotParams params = test::p3at_params();
   params.camera.noise.enabled = false;
   Simulation sim(arena, params, SimulationOptions{});
   RgbdCamera camera(params.camera, Rng(1));
   FirstView view;
-  camera.capture(*sim.renderer(), sim.robot().T_world_body(), 0.0, RenderMode::color_depth_label,
-                 view.frame);
+  camera.capture(*sim.renderer(), moved * sim.robot().T_world_body(), 0.0,
+                 RenderMode::color_depth_label, view.frame);
   view.intrinsics = camera.intrinsics();
   view.victim = sim.model().victims[0];
   view.box = truth_box(view.frame.labels, view.victim.instance);
@@ -91,6 +94,37 @@ TEST(LocateDetection, AVictimAlongAWallIsPlacedInFrontOfIt) {
   EXPECT_LT(error, error_without);
 }
 
+// A figure lying on the floor beyond a platform's edge, seen from the platform: the edge hides
+// its lower part, and a detector's box (here the truth box grown downwards, as the detector's
+// boxes are in such views) takes in the platform's surface up to the edge. That surface is
+// nearer and fills more of the box than the figure; followed up from below the box it is known
+// for the surface the view passes over.
+TEST(LocateDetection, AVictimSeenOverAPlatformsEdgeIsPlacedBeyondIt) {
+  const FirstView v = first_view(
+      "format: rescue-arena/1\nname: v\nsize: [6, 4]\n"
+      "elements:\n  - flat_ramp: {at: [1.8, 2.0], size: [2.8, 2.4], height: 0.339, heading: 0}\n"
+      "victims:\n  - {at: [3.9, 2.0], heading: 90, pose: lying}\n"
+      "robot: {at: [2.2, 0.4], heading: 0}\ngoal: [5, 1]\n",
+      Transform(Eigen::Translation3d(-0.1, 1.6, 0.339)));
+  Box2 grown = v.box;
+  grown.y1 = std::min(float(v.frame.depth.height - 1), grown.y1 + 0.5f * v.box.height());
+  LocateOptions with, without;
+  with.follow_support = true;
+  for (const Box2& box : {v.box, grown}) {
+    const auto at =
+        locate_detection(box, v.frame.depth, v.intrinsics, v.frame.T_world_camera, with);
+    const auto at_without =
+        locate_detection(box, v.frame.depth, v.intrinsics, v.frame.T_world_camera, without);
+    ASSERT_TRUE(at.has_value());
+    const double error = horizontal(at->position_m, victim_centre(v.victim));
+    const double error_without =
+        at_without ? horizontal(at_without->position_m, victim_centre(v.victim)) : -1;
+    std::printf("box %.0f-%.0f x %.0f-%.0f: %.3f m (%.3f m without following the surface)\n",
+                box.x0, box.x1, box.y0, box.y1, error, error_without);
+    EXPECT_LT(error, 0.2);
+  }
+}
+
 TEST(LocateDetection, ABoxWithoutDepthIsNotPlaced) {
   DepthImage depth(64, 48, 0.0f);  // nothing in range
   const CameraIntrinsics k = CameraIntrinsics::from_fov(64, 48, 58, 45);
@@ -100,7 +134,7 @@ TEST(LocateDetection, ABoxWithoutDepthIsNotPlaced) {
 // Over many random views of generated arenas (truth boxes, noisy depth as the robot's), the
 // placement error stays small; the figures are printed for tuning LocateOptions.
 TEST(LocateDetection, ViewsOfGeneratedArenasArePlacedClosely) {
-  std::vector<double> errors;
+  std::vector<double> errors, with_support;  // the latter: LocateOptions::follow_support
   std::map<std::string, std::vector<double>> by_pose;
   int unlocated = 0;
   // The same views fused per victim by the tracker.
@@ -122,13 +156,19 @@ TEST(LocateDetection, ViewsOfGeneratedArenasArePlacedClosely) {
           view.frame.depth.width, view.frame.depth.height, test::p3at_params().camera.hfov_deg,
           test::p3at_params().camera.vfov_deg);
       for (size_t b = 0; b < view.truth.boxes.size(); ++b) {
+        const VictimTruth& victim = model.victims[size_t(view.victim_index[b])];
+        LocateOptions support;
+        support.follow_support = true;
+        if (const auto s = locate_detection(view.truth.boxes[b], view.frame.depth, k,
+                                            view.frame.T_world_camera, support)) {
+          with_support.push_back(horizontal(s->position_m, victim_centre(victim)));
+        }
         const auto at =
             locate_detection(view.truth.boxes[b], view.frame.depth, k, view.frame.T_world_camera);
         if (!at) {
           ++unlocated;
           continue;
         }
-        const VictimTruth& victim = model.victims[size_t(view.victim_index[b])];
         errors.push_back(horizontal(at->position_m, victim_centre(victim)));
         const VictimPose pose = arena.victims[size_t(victim.victim_index)].pose;
         by_pose[std::string(victim_pose_name(pose))].push_back(errors.back());
@@ -153,6 +193,11 @@ TEST(LocateDetection, ViewsOfGeneratedArenasArePlacedClosely) {
   std::printf(
       "placement error over %zu boxes (%d unlocated): median %.3f m, 90th %.3f m, max %.3f m\n",
       errors.size(), unlocated, median, p90, errors.back());
+  std::sort(with_support.begin(), with_support.end());
+  ASSERT_FALSE(with_support.empty());
+  std::printf("  following the surface below the box: %zu boxes, median %.3f m, 90th %.3f m\n",
+              with_support.size(), with_support[with_support.size() / 2],
+              with_support[with_support.size() * 9 / 10]);
   for (auto& [pose, e] : by_pose) {
     std::sort(e.begin(), e.end());
     std::printf("  %s: %zu boxes, median %.3f m, 90th %.3f m\n", pose.c_str(), e.size(),
