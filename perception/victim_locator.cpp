@@ -7,23 +7,20 @@ namespace rescue {
 
 namespace {
 
-// Follows each column of the box's centre up from the first row below the box while the
-// surface there is walkable (each support_step_m of it rises at most support_max_slope per
-// metre) and unbroken (no row farther than support_jump_m from the one below), and calls
-// mark(u, v) for the rows [v0, v1) it passed. Columns without depth where the walk starts, or
-// with the box near the image's bottom, are not followed: nothing shows what the figure is
-// seen over.
-// (Starting on the box's own bottom row instead would walk up a lying figure's back when it is
-// seen from close above.)
+// Follows each column of the box's centre up from support_start_share of the box's height
+// below it while the surface there is walkable (each support_step_m of it rises at most
+// support_max_slope per metre) and unbroken (no row farther than support_jump_m from the one
+// below), and calls mark(u, v) for the rows [v0, v1) it passed. Columns without depth where
+// the walk starts, or with the box near the image's bottom, are not followed: nothing shows
+// what the figure is seen over.
 template <typename Mark>
 void mark_support(const Box2& box, const DepthImage& depth, const CameraIntrinsics& k,
                   const Transform& T_world_camera, const LocateOptions& o, int u0, int u1, int v0,
                   int v1, Mark mark) {
   if (!o.follow_support || o.support_step_m <= 0) return;
-  // The walk starts support_start_share of the box's height below it: a box that cuts the
-  // figure's lower edge would otherwise start it on the figure (a lying one's back, seen from
-  // a platform, is as level as the floor, and the figure was walked away: placed on the wall
-  // behind it).
+  // Below the box by a share of its height: a box that cuts the figure's lower edge would
+  // otherwise start the walk on the figure (a lying one's back, seen from above, is as level
+  // as the floor). A precaution: in the small arena's six explorations it changed no run.
   const int below = int(std::ceil(box.y1 + std::max(1.0, o.support_start_share * box.height())));
   if (below >= depth.height || below < v0 + 1) return;
   const auto world_at = [&](int u, int v) -> std::optional<Eigen::Vector3d> {
@@ -44,22 +41,21 @@ void mark_support(const Box2& box, const DepthImage& depth, const CameraIntrinsi
       pending_from = v;
     };
     int v = below - 1;
+    bool face = false;  // the walk met a face: the rows since the anchor are its foot
     for (; v >= v0; --v) {
       const std::optional<Eigen::Vector3d> p = world_at(u, v);
       if (!p || (*p - *previous).norm() > o.support_jump_m) break;
       previous = p;
       const Eigen::Vector3d d = *p - anchor;
       if (d.norm() < o.support_step_m) continue;
-      if (!walkable(d, 0.0)) {
-        v = v0 - 2;  // a face: the rows since the anchor are its foot, not marked
-        break;
-      }
+      face = !walkable(d, 0.0);
+      if (face) break;
       pass_to(v);
       anchor = *p;
     }
     // An edge or the box's top: the rows since the anchor, too few to judge the slope by, are
     // the same surface unless they already rose like a face.
-    if (v >= v0 - 1 && walkable(*previous - anchor, 0.01)) pass_to(v + 1);
+    if (!face && walkable(*previous - anchor, 0.01)) pass_to(v + 1);
   }
 }
 
@@ -80,13 +76,15 @@ std::optional<Location> locate_detection(const Box2& box, const DepthImage& dept
     bool support = false;  // on the surface running up into the box from below it
   };
   std::vector<Point> points;
-  std::vector<int> at_pixel(size_t(std::max(0, u1 - u0) * std::max(0, v1 - v0)), -1);
+  // Each central pixel's point (-1: no depth), for the surface walk only.
+  std::vector<int> at_pixel;
+  if (o.follow_support) at_pixel.assign(size_t(std::max(0, u1 - u0) * std::max(0, v1 - v0)), -1);
   for (int v = v0; v < v1; ++v) {
     for (int u = u0; u < u1; ++u) {
       const float z = depth.at(u, v);
       if (!(z > 0.0f)) continue;
       const Eigen::Vector3d p = k.back_project(u, v, z);
-      at_pixel[size_t((v - v0) * (u1 - u0) + (u - u0))] = int(points.size());
+      if (!at_pixel.empty()) at_pixel[size_t((v - v0) * (u1 - u0) + (u - u0))] = int(points.size());
       points.push_back({T_world_camera * p, p.norm()});
     }
   }
