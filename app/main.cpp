@@ -119,6 +119,9 @@ int main(int argc, char** argv) {
   mission_cmd->add_flag("--no-depth-noise", no_depth_noise, "Exact depth (no sensor noise)");
   mission_cmd->add_flag("--map-by-truth", mission.map_by_ground_truth,
                         "Build the metric map from the true camera pose instead of odometry");
+  mission_cmd->add_flag("--height-anchor", mission.height_anchor,
+                        "Correct the odometry's height against the ground seen before "
+                        "(HeightAnchor)");
   mission_cmd->add_option("--resolution", mission.map.resolution_m, "Metric map voxel size (m)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -371,6 +371,54 @@ MissionResult run_mission(const MissionOptions& options) {
       window_ms += ms_since(t0);
     }
   };
+  // The odometry's height against the ground seen before (HeightAnchor): on the frames the
+  // metric map takes, while the robot stands level (on a slope the odometry's x, y error along
+  // it reads as a height error).
+  std::optional<HeightAnchor> anchor;
+  struct AnchorStats {
+    size_t frames = 0, corrections = 0;
+    double corrected_m = 0.0, largest_offset_m = 0.0;
+  } anchor_stats;
+  if (mapper && options.height_anchor && !options.map_by_ground_truth) {
+    const CellSpec cells = cells_of(mapper->grid().spec());
+    HeightAnchorParams params = options.anchor;
+    params.resolution_m = cells.resolution_m;
+    anchor.emplace(cells.origin_m, cells.dims, params);
+  }
+  std::vector<Eigen::Vector3f> anchor_points;
+  const auto anchor_height = [&](const CameraFrame& frame) {
+    constexpr int kStride = 8;          // 80 x 60 of the 640 x 480 pixels
+    constexpr float kMaxDepthM = 2.5f;  // depth noise 1 cm there (robot file)
+    const CameraIntrinsics& k = sim.camera().intrinsics();
+    if (frame.depth.pixels.size() != size_t(k.width) * size_t(k.height)) return;
+    const Transform T = sim.odometry().T_world_body() * sim.camera().T_body_camera();
+    const Eigen::Matrix3f R = T.linear().cast<float>();
+    const Eigen::Vector3f t = T.translation().cast<float>();
+    anchor_points.clear();
+    for (int v = kStride / 2; v < k.height; v += kStride) {
+      for (int u = kStride / 2; u < k.width; u += kStride) {
+        const float z = frame.depth.pixels[size_t(v) * size_t(k.width) + size_t(u)];
+        if (!(z > 0.0f) || z > kMaxDepthM) continue;
+        const Eigen::Vector3f ray(float((u + 0.5 - k.cx) / k.fx), float((v + 0.5 - k.cy) / k.fy),
+                                  1.0f);
+        anchor_points.push_back(R * (ray * z) + t);
+      }
+    }
+    ++anchor_stats.frames;
+    // The IMU's attitude (exact here, as the odometry reads it).
+    const double level = deg_to_rad(options.anchor_level_deg);
+    if (std::abs(sim.robot().pitch_rad()) <= level && std::abs(sim.robot().roll_rad()) <= level) {
+      if (const std::optional<double> off = anchor->offset_m(anchor_points)) {
+        const double dz = -options.anchor_gain * *off;
+        sim.odometry().correct_height(dz);
+        for (Eigen::Vector3f& p : anchor_points) p.z() += float(dz);
+        ++anchor_stats.corrections;
+        anchor_stats.corrected_m += std::abs(dz);
+        anchor_stats.largest_offset_m = std::max(anchor_stats.largest_offset_m, std::abs(*off));
+      }
+    }
+    anchor->add(anchor_points);
+  };
   sim.set_frame_callback([&](const CameraFrame& frame) {
     if (!mapping_phase) {
       if (viewing() && every(frame.index, video_every)) add_view_frame(frame, false);
@@ -392,6 +440,10 @@ MissionResult run_mission(const MissionOptions& options) {
                                   {"nodes", b.topology.nodes.size()},
                                   {"edges", b.topology.edges.size()},
                                   {"nodes_by_class", nodes_by_class(b.topology)}});
+    }
+    if (anchor && map_due(frame.index)) {
+      const ModuleTiming::Scope timed(timing, "height_anchor");
+      anchor_height(frame);
     }
     // The camera pose the robot believes: odometry (with IMU attitude) and the mount.
     const Transform T_world_camera =
@@ -499,7 +551,17 @@ MissionResult run_mission(const MissionOptions& options) {
       {"position_error_m",
        std::hypot(mapping_odom.x_m - mapping_truth.x_m, mapping_odom.y_m - mapping_truth.y_m)},
       {"yaw_error_deg",
-       rad_to_deg(std::abs(wrap_angle_rad(mapping_odom.yaw_rad - mapping_truth.yaw_rad)))}};
+       rad_to_deg(std::abs(wrap_angle_rad(mapping_odom.yaw_rad - mapping_truth.yaw_rad)))},
+      // The height integrated from the wheels on slopes: a slide down a ramp's side or off a
+      // platform's edge turns no wheel, and every surface seen after it is mapped that much off.
+      {"height_error_m",
+       std::abs(sim.odometry().z_m() - sim.robot().T_world_body().translation().z())},
+      {"height_anchor", anchor ? nlohmann::json{{"frames", anchor_stats.frames},
+                                                {"corrections", anchor_stats.corrections},
+                                                {"corrected_m", anchor_stats.corrected_m},
+                                                {"largest_offset_m", anchor_stats.largest_offset_m},
+                                                {"anchors", anchor->anchors()}}
+                               : nlohmann::json(nullptr)}};
   // Why the mapping drive ended, in the report's words.
   std::string mapping_stop(stop_reason_name(result.stop_reason));
   if (explore) {

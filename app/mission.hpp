@@ -16,6 +16,7 @@
 #include "app/simulation.hpp"
 #include "app/topology_mapper.hpp"
 #include "app/victim_mapper.hpp"
+#include "mapping/height_anchor.hpp"
 
 namespace rescue {
 
@@ -37,7 +38,17 @@ struct MissionOptions {
   bool write_files = true;
   bool metric_map = true;            // build, score and export the occupancy grid
   bool map_by_ground_truth = false;  // map from the true camera pose instead of odometry
-  bool depth_noise = true;           // false: exact depth (overrides the robot file)
+  // The odometry's height corrected against the ground seen before (HeightAnchor), on the
+  // frames inserted into the metric map while the robot stands level. Off by default: it
+  // cuts the height error (small arena, seeds 1-6 explored: 0.09 m mean at the end, 0.03 m
+  // with it; 0.24 m and 0.03 m with --fitted-ramp-slopes) but moves no exploration target, and
+  // the small route mission's navigation (seed 1) then drives a path 1.87x the shortest (1.05
+  // without; README "Exploration").
+  bool height_anchor = false;
+  HeightAnchorParams anchor;
+  double anchor_gain = 0.2;       // share of the measured offset corrected per frame
+  double anchor_level_deg = 2.0;  // level: pitch and roll within this
+  bool depth_noise = true;        // false: exact depth (overrides the robot file)
   MetricMapOptions map;
   // The semantic map (needs the metric map): the DGCNN's labels fused into occupied voxels.
   bool semantic_map = true;

@@ -115,6 +115,7 @@ class Simulation {
   P3at& robot() { return *robot_; }
   const P3at& robot() const { return *robot_; }
   const WheelOdometry& odometry() const { return *odometry_; }
+  WheelOdometry& odometry() { return *odometry_; }
   const RouteFollower& follower() const { return *follower_; }
   const RgbdCamera& camera() const { return *camera_; }
   OffscreenRenderer* renderer() { return renderer_.get(); }

@@ -117,8 +117,7 @@ bool TraversabilityMap::at_drop(int x, int y, const std::vector<float>& median) 
                  ramp_j = kind_[j] == CellKind::inclined_ramp;
       const size_t ramp = ramp_i ? i : j;
       if (params_.ramp_sides_are_drops && ramp_i != ramp_j && step > 0.5 * spec_.resolution_m &&
-          ramp_cells_round(ramp) >= 6 && slope_of(ramp).norm() > 0.5 * spec_.resolution_m &&
-          !along_slope(ramp, dx[k], dy[k])) {
+          ramp_cells_round(ramp) >= 6 && ramp_rises(ramp) && !along_slope(ramp, dx[k], dy[k])) {
         return true;
       }
     } else if (kind_[j] == CellKind::unknown && median[i] > params_.max_step_m &&
@@ -377,16 +376,30 @@ bool TraversabilityMap::level_across(size_t i, const Eigen::Vector2d& offset_m) 
 
 bool TraversabilityMap::along_slope(size_t i, int dx, int dy) const {
   if (kind_[i] != CellKind::inclined_ramp) return true;
+  // Level ground the network took for a ramp (a platform's top often is): any direction.
+  if (params_.fitted_ramp_slopes && !ramp_rises(i)) return true;
   const Eigen::Vector2d g = slope_of(i);
-  if (!params_.fitted_ramp_slopes) {
-    if (g.norm() < 1e-6) return false;  // a ramp cell whose slope cannot be told: not driven
-  } else if (g.norm() <= 0.5 * spec_.resolution_m) {
-    // Rising less than a voxel layer over 0.6 m: level ground the network took for a ramp (a
-    // platform's top often is), driven in any direction.
-    return true;
-  }
+  if (g.norm() < 1e-6) return false;  // a ramp cell whose slope cannot be told: not driven
   const double cos_angle = std::abs(g.x() * dx + g.y() * dy) / (g.norm() * std::hypot(dx, dy));
-  return cos_angle >= std::cos(deg_to_rad(30.0));
+  // Fitted, only the move nearest the slope (a diagonal step on a ramp turns the robot there, and
+  // a skid-steer robot turning on a slope slides down it: 0.5 m off its odometry in one turn).
+  return cos_angle >= std::cos(deg_to_rad(params_.fitted_ramp_slopes ? 22.5 : 30.0));
+}
+
+bool TraversabilityMap::ramp_rises(size_t i) const {
+  const double half_layer = 0.5 * spec_.resolution_m;
+  if (!params_.fitted_ramp_slopes) return slope_of(i).norm() > half_layer;
+  const Eigen::Vector2i cell = cell_at(i);
+  float low = surface_z_[i], high = surface_z_[i];
+  for (int dy = -3; dy <= 3; ++dy) {
+    for (int dx = -3; dx <= 3; ++dx) {
+      const Eigen::Vector2i c(cell.x() + dx, cell.y() + dy);
+      if (!contains(c) || kind_[index(c)] != kind_[i]) continue;
+      low = std::min(low, surface_z_[index(c)]);
+      high = std::max(high, surface_z_[index(c)]);
+    }
+  }
+  return high - low > half_layer;
 }
 
 Eigen::Vector2d TraversabilityMap::slope_of(size_t i) const {

@@ -51,11 +51,12 @@ struct TraversabilityParams {
   // took for a ramp).
   bool ramp_sides_are_drops = false;
   // An inclined ramp's slope (for the two rules above) from the plane fitted to its cells
-  // within 0.3 m, and ramp cells whose plane rises less than a voxel layer over 0.6 m taken
-  // for level ground (any move); off: the difference of two cells 0.3 m either way, which
-  // turns 45 deg across a voxel layer's ragged edge (no path up the large arena's corridor
-  // bridge; `rescue mission --fitted-ramp-slopes`). Off by default: on, 3 of the small
-  // arena's 6 explorations (seeds 1-6) tipped over (README "Exploration").
+  // within 0.3 m, a path on a ramp only along it (the move nearest the slope: the robot does
+  // not turn there), and ramp cells whose cells within 0.3 m span less than half a voxel layer
+  // taken for level ground (any move); off: the difference of two cells 0.3 m either way,
+  // which turns 45 deg across a voxel layer's ragged edge (no path up the large arena's
+  // corridor bridge; `rescue mission --fitted-ramp-slopes`). Off by default: the small arena's
+  // explorations do worse with it (README "Exploration").
   bool fitted_ramp_slopes = false;
   // Paths keep away from obstacles and drops: a move onto a cell nearer than clearance_cost_m
   // to one costs its length times 1 + clearance_cost_weight * (1 - distance / clearance_cost_m)
@@ -205,9 +206,15 @@ class TraversabilityMap {
   // where walkable, within max_step_m of i's surface.
   bool level_across(size_t i, const Eigen::Vector2d& offset_m) const;
   // Off inclined ramps always; on one, when the move (dx, dy) runs within 30 degrees of the
-  // slope, up or down: a ramp is driven straight, never across. With fitted_ramp_slopes, ramp
-  // cells whose slope rises less than a voxel layer over 0.6 m are level ground: any move.
+  // slope, up or down: a ramp is driven straight, never across. With fitted_ramp_slopes within
+  // 22.5 degrees (the one of the 8 moves nearest the slope), and ramp cells that do not rise
+  // (ramp_rises) are level ground: any move.
   bool along_slope(size_t i, int dx, int dy) const;
+  // Ramp cell i's surroundings rise a voxel layer: its slope_of rises more than half a layer
+  // over 0.6 m; with fitted_ramp_slopes, the cells of its kind within 3 cells either way span
+  // more than half a layer (the fitted plane is flattened where a ramp's top meets a platform
+  // labelled ramp too; the span is not. Measured: no exploration's tip-over was this rule's).
+  bool ramp_rises(size_t i) const;
   // The rise of the surface over 3 cells either way of cell i, in x and in y (m): the
   // difference of the walkable cells there (a component 0 where one is not walkable), or with
   // fitted_ramp_slopes from the plane fitted to the cells of its kind round it (zero where too

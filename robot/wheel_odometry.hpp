@@ -24,6 +24,8 @@ class WheelOdometry {
 
   const Pose2& pose() const { return pose_; }
   double z_m() const { return z_m_; }
+  // Moves the height by dz_m (a correction from outside the wheels: HeightAnchor).
+  void correct_height(double dz_m) { z_m_ += dz_m; }
   // The odometry's 3D chassis pose: its x, y, yaw and height with the IMU's roll and pitch.
   Transform T_world_body() const;
   double distance_m() const { return distance_m_; }

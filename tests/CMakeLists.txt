@@ -25,6 +25,7 @@ set(RESCUE_TESTS
   module_timing_test
   detection_test
   victim_locator_test
+  height_anchor_test
 )
 # Under the sanitizers everything runs about 6x slower, and each rescue command pays ASan's and
 # libtorch's start-up: the ceilings are raised there (they catch hangs, not slowness).

@@ -456,6 +456,44 @@ TEST(Traversability, APathRunsUpARampWhoseLayersHaveRaggedEdges) {
   EXPECT_TRUE(down < 0 || down > 1.8) << down;
 }
 
+// A skid-steer robot that turns on a slope slides down it (the small arena's east ramp: 0.5 m
+// off its odometry in one turn near its top, then over its side). With fitted slopes a path on
+// a ramp takes only the one of the 8 moves nearest the slope: on a plane whose slope runs 20
+// deg off the grid's y axis the +y step (20 deg off it) is a path's, the diagonal towards it
+// (25 deg off) is not; the old 30 deg rule took both, and each diagonal step is a turn.
+TEST(Traversability, OnARampFittedPathsTakeOnlyTheMoveNearestItsSlope) {
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(30, 30);
+  const double off_axis = deg_to_rad(20.0), grade = std::tan(deg_to_rad(15.8));
+  std::vector<float> z(spec.cell_count());
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::inclined_ramp);
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 30; ++x) {
+      const double along_m = 0.1 * (y * std::cos(off_axis) + x * std::sin(off_axis));
+      z[size_t(y) * 30 + size_t(x)] = float(0.05 + grade * along_m);  // a plane, no layers
+    }
+  }
+  TraversabilityParams params;
+  params.level_wheels_on_paths = true;
+  params.fitted_ramp_slopes = true;
+  TraversabilityMap map(spec, kind, z, params);
+  map.update_margins();
+  int axis = 0, diagonal = 0, cells = 0;
+  for (int y = 8; y < 22; ++y) {
+    for (int x = 8; x < 22; ++x) {
+      const Eigen::Vector2d a = map.centre_of(Eigen::Vector2i(x, y));
+      ++cells;
+      // A direct step is the only path that short (0.1 m, 0.141 m).
+      const double up = map.shortest_path_m(a, map.centre_of(Eigen::Vector2i(x, y + 1)));
+      const double slanting = map.shortest_path_m(a, map.centre_of(Eigen::Vector2i(x + 1, y + 1)));
+      axis += up > 0 && up < 0.11;
+      diagonal += slanting > 0 && slanting < 0.15;
+    }
+  }
+  EXPECT_EQ(axis, cells);
+  EXPECT_EQ(diagonal, 0);
+}
+
 // Integrates a unicycle under the navigator's commands; returns the end pose.
 Pose2 drive(Navigator& nav, Pose2 pose, double seconds, bool stuck = false) {
   const double dt = 1.0 / 30.0;

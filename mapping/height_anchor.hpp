@@ -1,0 +1,69 @@
+#pragma once
+// Keeps an odometry's height honest against the ground it has already seen. Wheel odometry
+// integrates height from the wheel distance on slopes; a slide down a ramp's side or off a
+// platform's edge turns no wheel, and every surface seen after it is mapped that much too high
+// or low (measured: 0.11 m after the small arena's 300 s exploration, seed 1; 0.3 m in the
+// large arena's room S2, where the floor was then mapped at the platform's height and the
+// explorer boxed itself in). The anchor keeps, per 2D cell, the height of the first points that
+// fell in it; a later frame's points over those cells, where they stand consistently higher or
+// lower, say by how much the camera's height is off.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace rescue {
+
+struct HeightAnchorParams {
+  double resolution_m = 0.1;  // cell side, world x, y
+  // A cell anchors once it holds settle_points points, and keeps its first keep_points only:
+  // points that come later carry whatever drift the odometry has by then.
+  int settle_points = 8;
+  int keep_points = 24;
+  // Anchors on one surface only: their points' heights spread no more than this (m; standard
+  // deviation). A wall's face, a victim or a platform's edge spreads wider. (A 15.8 deg ramp's
+  // surface spreads 0.008 m over a cell, the camera's depth noise about as much at 2 m.)
+  double max_spread_m = 0.02;
+  double max_surface_m = 0.6;  // points above this are not ground (wall faces, victims' tops)
+  double max_offset_m = 0.5;   // larger differences are other surfaces, not drift
+  // An offset is reported when at least min_matches points fall on anchors and the
+  // densest 3 cm of their differences holds min_share of them: the rest are points over the
+  // wrong anchor (the odometry's x, y error puts a platform's top over the floor beside it).
+  int min_matches = 150;
+  double min_share = 0.4;
+};
+
+class HeightAnchor {
+ public:
+  // Cells of resolution_m over world x, y from origin_m (corner of cell 0), dims cells.
+  HeightAnchor(const Eigen::Vector2d& origin_m, const Eigen::Vector2i& dims,
+               const HeightAnchorParams& params = {});
+
+  // How far the points (world frame, m) stand above the anchors they fall on: the mean of the
+  // densest 3 cm of their differences; none when too few fall on anchors or they disagree.
+  std::optional<double> offset_m(const std::vector<Eigen::Vector3f>& points_world_m) const;
+  // Adds the points to the cells that have not yet kept their first keep_points.
+  void add(const std::vector<Eigen::Vector3f>& points_world_m);
+
+  // Cells that anchor (settled, on one surface).
+  size_t anchors() const;
+
+ private:
+  struct Cell {
+    float sum_m = 0.0f, sum_sq_m2 = 0.0f;
+    std::uint16_t count = 0;
+  };
+  // The cell a point falls in; SIZE_MAX outside the grid or above max_surface_m.
+  size_t cell_of(const Eigen::Vector3f& p_m) const;
+  bool anchors(const Cell& c) const;
+
+  HeightAnchorParams params_;
+  Eigen::Vector2d origin_m_;
+  Eigen::Vector2i dims_;
+  std::vector<Cell> cells_;
+  mutable std::vector<float> differences_;  // reused by offset_m
+};
+
+}  // namespace rescue
