@@ -2,10 +2,10 @@
 // Keeps an odometry's height honest against the ground it has already seen. Wheel odometry
 // integrates height from the wheel distance on slopes; a slide down a ramp's side or off a
 // platform's edge turns no wheel, and every surface seen after it is mapped that much too high
-// or low (measured: 0.11 m after the small arena's 300 s exploration, seed 1; 0.3 m in the
-// large arena's room S2, where the floor was then mapped at the platform's height and the
-// explorer boxed itself in). The anchor keeps, per 2D cell, the height of the first points that
-// fell in it; a later frame's points over those cells, where they stand consistently higher or
+// or low (measured: 0.11 m at the end of the small arena's exploration, seed 1; in the large
+// arena's room S2 the map then held the floor at 0.3 m, labelled flat ramp, and the explorer
+// ended there with 20 m^2 reachable). The anchor keeps, per 2D cell, the height of the first points
+// that fell in it; a later frame's points over those cells, where they stand consistently higher or
 // lower, say by how much the camera's height is off.
 
 #include <cstdint>

@@ -456,11 +456,12 @@ TEST(Traversability, APathRunsUpARampWhoseLayersHaveRaggedEdges) {
   EXPECT_TRUE(down < 0 || down > 1.8) << down;
 }
 
-// A skid-steer robot that turns on a slope slides down it (the small arena's east ramp: 0.5 m
-// off its odometry in one turn near its top, then over its side). With fitted slopes a path on
-// a ramp takes only the one of the 8 moves nearest the slope: on a plane whose slope runs 20
-// deg off the grid's y axis the +y step (20 deg off it) is a path's, the diagonal towards it
-// (25 deg off) is not; the old 30 deg rule took both, and each diagonal step is a turn.
+// A skid-steer robot that turns on a slope slides down it (the small arena's east ramp: it
+// turned near the top and fell over the platform's edge 0.54 m from where its odometry put it).
+// With fitted slopes a path on a ramp takes only the one of the 8 moves nearest the slope: on a
+// plane whose slope runs 20 deg off the grid's y axis the +y step (20 deg off it) is a path's, the
+// diagonal towards it (25 deg off) is not; the old 30 deg rule took both, and each diagonal step is
+// a turn.
 TEST(Traversability, OnARampFittedPathsTakeOnlyTheMoveNearestItsSlope) {
   CellSpec spec;
   spec.dims = Eigen::Vector2i(30, 30);
