@@ -381,8 +381,9 @@ bool TraversabilityMap::along_slope(size_t i, int dx, int dy) const {
   const Eigen::Vector2d g = slope_of(i);
   if (g.norm() < 1e-6) return false;  // a ramp cell whose slope cannot be told: not driven
   const double cos_angle = std::abs(g.x() * dx + g.y() * dy) / (g.norm() * std::hypot(dx, dy));
-  // Fitted, only the move nearest the slope (a diagonal step on a ramp turns the robot there, and
-  // a skid-steer robot turning on a slope slides down it: 0.5 m off its odometry in one turn).
+  // Fitted, only the move nearest the slope: a diagonal step on a ramp turns the robot there, and
+  // a skid-steer robot turning on a slope slides down it (the small arena, seed 3: it fell over
+  // the platform's edge 0.54 m from where its odometry put it).
   return cos_angle >= std::cos(deg_to_rad(params_.fitted_ramp_slopes ? 22.5 : 30.0));
 }
 
