@@ -24,6 +24,7 @@ add_library(rescue_app
   seg_dataset_cmd.cpp
   simulation.cpp
   topology_cmd.cpp
+  traversability_cmd.cpp
   topology_mapper.cpp
   truth_map.cpp
   victim_mapper.cpp

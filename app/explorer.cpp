@@ -18,6 +18,11 @@ constexpr size_t kNone = std::numeric_limits<size_t>::max();
 constexpr double kSameFrontierM = 0.3;
 constexpr double kGoalToleranceM = 0.15;
 constexpr double kFacedDeg = 10.0;  // facing the frontier within this ends the turn
+// A lead this near one tried before is that one (the tracker's merge radius).
+constexpr double kSameLeadM = 0.6;
+// The sight line to a lead ends this short of its point: the figure's own cells (a sitting
+// one is an obstacle in the map) do not hide it.
+constexpr double kLeadFigureM = 0.35;
 
 }  // namespace
 
@@ -49,6 +54,7 @@ std::vector<size_t> Explorer::source_cells(const Eigen::Vector2d& p) const {
 void Explorer::refresh_map(bool final_check) {
   map_ = maps_(final_check);
   ++refreshes_;
+  ignore_.resize(map_->spec().cell_count(), 0);
   for (const Eigen::Vector2d& b : bumped_m_) map_->mark_obstacle(b, options_.reflex_block_m);
   if (narrow_) map_->set_robot_radius(map_->params().body_radius_m);
   map_->update_margins();
@@ -85,7 +91,10 @@ bool Explorer::choose_target(const Pose2& pose, double t_s, bool final_check) {
       return true;
     }
     if (narrow_ || !options_.narrow_escape) return false;
-    if (!boxed_in() && (clusters_.empty() || !cut_off_from_start())) return false;
+    if (!boxed_in() &&
+        (clusters_.empty() || (!options_.narrow_to_finish && !cut_off_from_start()))) {
+      return false;
+    }
   }
 }
 
@@ -101,7 +110,6 @@ bool Explorer::cut_off_from_start() const {
 bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
   const Eigen::Vector2d p(pose.x_m, pose.y_m);
   refresh_map(final_check);
-  ignore_.resize(map_->spec().cell_count(), 0);
   clusters_ = find_frontiers(*map_, options_.frontiers, &ignore_);
   const std::vector<size_t> sources = source_cells(p);
   if (sources.empty()) {
@@ -143,6 +151,7 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
       ++given_up_;
       continue;
     }
+    lead_target_ = false;
     goal_cell_ = c.goal_cell;
     goal_m_ = map_->centre_of(goal_cell_);
     look_at_m_ = c.look_at_m;
@@ -162,6 +171,81 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
     return true;
   }
   return false;
+}
+
+bool Explorer::choose_lead(const Pose2& pose, double t_s) {
+  if (!options_.second_looks || !leads_) return false;
+  std::vector<Eigen::Vector2d> open;
+  for (const Eigen::Vector2d& lead : leads_()) {
+    if (std::none_of(leads_tried_.begin(), leads_tried_.end(),
+                     [&](const Eigen::Vector2d& t) { return (t - lead).norm() <= kSameLeadM; })) {
+      open.push_back(lead);
+    }
+  }
+  if (open.empty()) return false;
+  // Each lead once: one with no cell to look from now is not searched again at every plan.
+  leads_tried_.insert(leads_tried_.end(), open.begin(), open.end());
+  narrow_ = false;
+  refresh_map(false);
+  const Eigen::Vector2d p(pose.x_m, pose.y_m);
+  const std::vector<size_t> sources = source_cells(p);
+  if (sources.empty()) return false;
+  std::vector<size_t> previous;
+  const std::vector<double> dist = map_->distances_from(sources, &previous);
+  const double res = map_->spec().resolution_m;
+  const auto in_view = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& lead) {
+    const Eigen::Vector2d d = lead - from;
+    const double length = d.norm();
+    for (double along = 0.0; along < length - kLeadFigureM; along += 0.25 * res) {
+      const Eigen::Vector2i c = map_->cell_of(from + d * (along / length));
+      if (!map_->contains(c) || map_->kind(map_->index(c)) == CellKind::obstacle) return false;
+    }
+    return true;
+  };
+  size_t best = kNone;
+  Eigen::Vector2d best_lead = Eigen::Vector2d::Zero();
+  const int r = int(std::ceil(options_.lead_range_max_m / res));
+  for (const Eigen::Vector2d& lead : open) {
+    const Eigen::Vector2i centre = map_->cell_of(lead);
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        const Eigen::Vector2i c(centre.x() + dx, centre.y() + dy);
+        if (!map_->contains(c)) continue;
+        const size_t i = map_->index(c);
+        const double range = (map_->centre_of(i) - lead).norm();
+        if (!std::isfinite(dist[i]) || range < options_.lead_range_min_m ||
+            range > options_.lead_range_max_m || (best != kNone && dist[i] >= dist[best]) ||
+            !in_view(map_->centre_of(i), lead)) {
+          continue;
+        }
+        best = i, best_lead = lead;
+      }
+    }
+  }
+  if (best == kNone) return false;
+  lead_target_ = true;
+  goal_cell_ = best;
+  goal_m_ = map_->centre_of(best);
+  look_at_m_ = best_lead;
+  path_m_.clear();
+  for (size_t i = goal_cell_; i != kNone; i = previous[i]) path_m_.push_back(map_->centre_of(i));
+  std::reverse(path_m_.begin(), path_m_.end());
+  path_next_ = 0;
+  if (targets_.size() < kMaxTargets) {
+    targets_.push_back({t_s, goal_m_, look_at_m_, dist[best], 0, "running", true});
+  }
+  leg_start_s_ = t_s;
+  leg_budget_s_ = options_.slack_s + 2.0 * dist[best] / controller_.speed_mps;
+  next_refresh_s_ = t_s + options_.replan_every_s;
+  return true;
+}
+
+bool Explorer::lead_still_open() const {
+  if (!leads_) return false;
+  const std::vector<Eigen::Vector2d> leads = leads_();
+  return std::any_of(leads.begin(), leads.end(), [&](const Eigen::Vector2d& l) {
+    return (l - look_at_m_).norm() <= kSameLeadM;
+  });
 }
 
 bool Explorer::plan_path(const Eigen::Vector2d& p) {
@@ -244,7 +328,7 @@ bool Explorer::target_still_open() const {
 
 void Explorer::give_up_target(const std::string& outcome) {
   if (!targets_.empty() && targets_.back().outcome == "running") targets_.back().outcome = outcome;
-  count_attempt();  // as a look: the map may open the way later, but not for ever
+  if (!lead_target_) count_attempt();  // as a look: the map may open the way later, not for ever
 }
 
 void Explorer::count_attempt() {
@@ -354,8 +438,8 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
       twist.omega_radps = controller_.max_turn_rate_radps;
       break;
     case State::plan:
-      if (!choose_target(pose, t_s, false) && !choose_target(pose, t_s, true) &&
-          !second_pass(pose, t_s)) {
+      if (!choose_lead(pose, t_s) && !choose_target(pose, t_s, false) &&
+          !choose_target(pose, t_s, true) && !second_pass(pose, t_s)) {
         // Enclosed: little free floor is reachable from where the robot started, and never was
         // from where it went (a map that ends with the start cut off by noise after a drive
         // through the arena is not an enclosed start).
@@ -378,10 +462,10 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
         next_refresh_s_ = t_s + options_.replan_every_s;
         refresh_map(false);
         clusters_ = find_frontiers(*map_, options_.frontiers, &ignore_);
-        if (!target_still_open()) {
+        if (lead_target_ ? !lead_still_open() : !target_still_open()) {
           // Seen on the way: on to the next one.
           if (targets_.size() && targets_.back().outcome == "running")
-            targets_.back().outcome = "frontier_gone";
+            targets_.back().outcome = lead_target_ ? "lead_confirmed" : "frontier_gone";
           state_ = State::plan;
           break;
         }
@@ -410,7 +494,7 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
       const double error = wrap_angle_rad(std::atan2(d.y(), d.x()) - pose.yaw_rad);
       if (std::abs(error) <= deg_to_rad(kFacedDeg)) {
         state_ = State::hold;
-        until_s_ = t_s + options_.look_hold_s;
+        until_s_ = t_s + (lead_target_ ? options_.lead_hold_s : options_.look_hold_s);
         break;
       }
       twist.omega_radps = RouteFollower::turn_rate(controller_, error);
@@ -418,11 +502,15 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
     }
     case State::hold:
       if (t_s >= until_s_) {
-        ++visited_;
         failures_ = 0;
         if (!targets_.empty() && targets_.back().outcome == "running")
-          targets_.back().outcome = "looked_at";
-        count_attempt();
+          targets_.back().outcome = lead_target_ ? "lead_looked_at" : "looked_at";
+        if (lead_target_) {
+          ++leads_looked_;
+        } else {
+          ++visited_;
+          count_attempt();
+        }
         state_ = State::plan;
       }
       break;
@@ -458,7 +546,8 @@ nlohmann::json Explorer::report() const {
                        {"look_at_m", {t.look_at_m.x(), t.look_at_m.y()}},
                        {"path_m", t.path_m},
                        {"cluster_cells", t.cluster_cells},
-                       {"outcome", t.outcome}});
+                       {"outcome", t.outcome},
+                       {"lead", t.lead}});
   }
   nlohmann::json reflexes = nlohmann::json::array();
   for (const Reflex& r : reflex_log_) {
@@ -479,6 +568,10 @@ nlohmann::json Explorer::report() const {
           {"start_reachable_area_m2", start_area_m2_},
           {"escapes", escapes_},
           {"narrow_legs", narrow_legs_},
+          {"second_looks",
+           {{"on", options_.second_looks},
+            {"leads_tried", leads_tried_.size()},
+            {"looked_at", leads_looked_}}},
           {"second_pass", second_pass_},
           {"tilt_reflexes", reflexes_},
           {"backoffs_held", backoffs_held_},

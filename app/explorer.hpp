@@ -46,6 +46,9 @@ struct ExplorationOptions {
   // body's radius (the traversability's body_radius_m) in place of robot_radius_m, for that target
   // only.
   bool narrow_escape = true;
+  // With no frontier left that the robot's margins reach, a frontier the body's reach is
+  // planned to as well (wherever the robot is), before the exploration ends explored.
+  bool narrow_to_finish = false;
   int max_failures = 8;  // targets given up in a row before exploration ends stuck
   // With no frontier left and less free floor than this reachable from where the robot
   // started, and never more from where it went, the start is enclosed (m^2).
@@ -73,6 +76,13 @@ struct ExplorationOptions {
   // Paths keep this far from obstacles and drops where they can (the traversability's
   // clearance_cost_m; 0: shortest paths).
   double path_clearance_m = 0.45;
+  // Second looks: a victim the detector glimpsed too few times to report (the lead source's
+  // points) is looked at once, from a reachable cell this far from it with nothing the map
+  // holds in between, before the next frontier; the robot faces it for lead_hold_s.
+  bool second_looks = false;
+  double lead_range_min_m = 1.0;  // the camera sees nothing nearer than 0.8 m
+  double lead_range_max_m = 2.0;
+  double lead_hold_s = 2.0;
   FrontierParams frontiers;
 };
 
@@ -82,7 +92,10 @@ struct ExplorationTarget {
   Eigen::Vector2d goal_m, look_at_m;
   double path_m = 0.0;
   size_t cluster_cells = 0;
-  std::string outcome;  // looked_at, frontier_gone, stuck, unreachable, running
+  // looked_at, frontier_gone, stuck, unreachable, running; for a second look at a victim
+  // (lead): lead_looked_at, lead_confirmed (reported on the way), or the same failures.
+  std::string outcome;
+  bool lead = false;
 };
 
 class Explorer {
@@ -93,6 +106,9 @@ class Explorer {
   // calls update_margins().
   using MapSource = std::function<TraversabilityMap(bool final_check)>;
   Explorer(const ControllerParams& controller, const ExplorationOptions& options, MapSource maps);
+  // Where victims were glimpsed but not yet reported (second_looks): world x, y.
+  using LeadSource = std::function<std::vector<Eigen::Vector2d>()>;
+  void set_leads(LeadSource leads) { leads_ = std::move(leads); }
 
   // The command for the controller tick at `pose` (the pose the robot steers by) and the
   // chassis attitude the IMU reads (rad).
@@ -126,6 +142,11 @@ class Explorer {
   bool boxed_in() const { return reachable_area_m2_ < options_.enclosed_area_m2; }
   // One try of that on the map as refresh_map() makes it (with the margins narrow_ says).
   bool choose_on_map(const Pose2& pose, double t_s, bool final_check);
+  // A lead not looked at yet, and a cell to look at it from: that target and its path (false:
+  // none).
+  bool choose_lead(const Pose2& pose, double t_s);
+  // The current target is a lead the source still lists.
+  bool lead_still_open() const;
   // The shortest path from the robot to goal_cell_ on the current map, as points (false: none).
   bool plan_path(const Eigen::Vector2d& p);
   // Out of frontiers the first time: forgets the given-up ones and chooses again (false: none).
@@ -151,6 +172,10 @@ class Explorer {
   ControllerParams controller_;
   ExplorationOptions options_;
   MapSource maps_;
+  LeadSource leads_;
+  std::vector<Eigen::Vector2d> leads_tried_;  // each lead is driven to once
+  bool lead_target_ = false;                  // the current target is a lead
+  int leads_looked_ = 0;
   std::optional<TraversabilityMap> map_;
   std::vector<FrontierCluster> clusters_;  // of the current map
   std::vector<std::uint8_t> ignore_;       // frontier cells given up

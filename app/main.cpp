@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +16,7 @@
 #include "app/seg_commands.hpp"
 #include "app/seg_dataset_cmd.hpp"
 #include "app/topology_cmd.hpp"
+#include "app/traversability_cmd.hpp"
 #include "engine/interrupt.hpp"
 #include "engine/log.hpp"
 #include "engine/yaml_fields.hpp"
@@ -47,6 +49,11 @@ void add_graph_options(CLI::App& cmd, rescue::TopologyOptions& topology) {
   cmd.add_option("--cover-radius", topology.graph.floor_cover_radius_m,
                  "Every reachable floor cell lies within this of a node (m)")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_option("--detour-ratio", topology.graph.detour_ratio,
+                 "Near nodes whose free-cell path is this many times shorter than the graph's "
+                 "way get connectors along it (inf: none)")
+      ->check(CLI::Range(1.0, std::numeric_limits<double>::infinity()))
       ->capture_default_str();
   cmd.add_option("--robot-radius", topology.traversability.robot_radius_m,
                  "Obstacles and drops are inflated by this (m)")
@@ -110,6 +117,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   mission_cmd->add_flag("--fitted-ramp-slopes", mission.topology.traversability.fitted_ramp_slopes,
                         "Ramps' slopes from a plane fitted to their cells (TraversabilityParams)");
+  mission_cmd->add_flag("--narrow-to-finish", mission.exploration.narrow_to_finish,
+                        "With no frontier left in reach, plan to one the body's margins reach "
+                        "(ExplorationOptions)");
+  mission_cmd->add_flag("--second-looks", mission.exploration.second_looks,
+                        "Look again at a victim glimpsed too few times to report "
+                        "(ExplorationOptions)");
   mission_cmd->add_flag("--locate-support", mission.victims.locate.follow_support,
                         "Victims placed without the surface they are seen over (LocateOptions)");
   mission_cmd->add_flag("--steer-by-truth", mission.steer_by_ground_truth,
@@ -404,6 +417,29 @@ int main(int argc, char** argv) {
       ->expected(2);
   add_graph_options(*topo_cmd, topo_cmd_options.topology);
 
+  TraversabilityCommandOptions trav_options;
+  std::vector<double> trav_region, trav_from;
+  CLI::App* trav_cmd = app.add_subcommand(
+      "traversability",
+      "Print the explorer's traversability map cell by cell from a finished mission's maps");
+  trav_cmd->add_option("from", trav_options.from, "A mission's output folder (OUT/<arena>)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  trav_cmd->add_option("--region", trav_region, "x0 x1 y0 y1 (m; default: the whole map)")
+      ->expected(4);
+  trav_cmd->add_option("--at", trav_from, "Reachability from x y (m; default: the track's end)")
+      ->expected(2);
+  trav_cmd->add_flag("--fitted-ramp-slopes", trav_options.params.fitted_ramp_slopes,
+                     "Ramps' slopes from a plane fitted to their cells (TraversabilityParams)");
+  trav_cmd
+      ->add_option("--robot-radius", trav_options.params.robot_radius_m,
+                   "Obstacles and drops are inflated by this (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  bool trav_no_victims = false;
+  trav_cmd->add_flag("--no-victims", trav_no_victims,
+                     "Leave the found victims out (the explorer marks them as obstacles)");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -516,6 +552,13 @@ int main(int argc, char** argv) {
     if (*bench_det_cmd) {
       run_bench_det(bench_det_model, bench_det_frames);
       return 0;
+    }
+    if (*trav_cmd) {
+      if (trav_region.size() == 4)
+        trav_options.region_m = {trav_region[0], trav_region[1], trav_region[2], trav_region[3]};
+      if (trav_from.size() == 2) trav_options.from_m = Eigen::Vector2d(trav_from[0], trav_from[1]);
+      trav_options.with_victims = !trav_no_victims;
+      return run_traversability_command(trav_options);
     }
     if (*topo_cmd) {
       if (topo_goal.size() == 2)

@@ -528,6 +528,14 @@ MissionResult run_mission(const MissionOptions& options) {
           }
           return map;
         });
+    if (victims) {
+      explorer->set_leads([&] {
+        std::vector<Eigen::Vector2d> leads;
+        for (const TrackedVictim& t : victims->unconfirmed())
+          leads.push_back(t.position_m.head<2>());
+        return leads;
+      });
+    }
     sim.set_driver(
         [&](const Pose2& pose, double t_s) {
           return explorer->update(pose, t_s, sim.robot().pitch_rad(), sim.robot().roll_rad());
@@ -784,6 +792,21 @@ MissionResult run_mission(const MissionOptions& options) {
     if (topology && !topology->topology.nodes.empty()) {
       for (const auto& n : navigation["planned_path"]) path.push_back(n.get<int>());
       write_topology_exports(result.report_path.parent_path(), *topology, mapper->grid(), path);
+    } else if (semantic && mapper && !track.empty()) {
+      // No graph (the drive did not do its job, or the mission stopped after it): the classes
+      // as they are and the track, so that `rescue topology` and `rescue traversability` can
+      // rebuild the maps of a run that ended stuck.
+      if (classes.empty()) classes = semantic->voxel_classes(mapper->grid());
+      save_voxel_classes(result.report_path.parent_path() / "semantic_classes.bin", classes);
+      nlohmann::json points = nlohmann::json::array();
+      for (const Eigen::Vector3d& p : track) points.push_back({p.x(), p.y(), p.z()});
+      write_file_atomic(result.report_path.parent_path() / "topology.json",
+                        nlohmann::json{{"nodes", nlohmann::json::array()},
+                                       {"edges", nlohmann::json::array()},
+                                       {"path", nlohmann::json::array()},
+                                       {"track_m", points}}
+                                .dump(2) +
+                            "\n");
     }
     if (video) {
       const int frames = video->finish();

@@ -12,9 +12,7 @@
 
 namespace rescue {
 
-namespace {
-
-nlohmann::json read_json(const std::filesystem::path& path) {
+nlohmann::json read_json_file(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path.string() + ": cannot open");
   try {
@@ -24,35 +22,37 @@ nlohmann::json read_json(const std::filesystem::path& path) {
   }
 }
 
-}  // namespace
+SavedMaps load_saved_maps(const std::filesystem::path& from) {
+  SavedMaps saved;
+  saved.grid.emplace(OccupancyGrid::load(from / "metric_map.grid"));
+  saved.classes =
+      load_voxel_classes(from / "semantic_classes.bin", saved.grid->spec().voxel_count());
+  const std::filesystem::path topo_path = from / "topology.json";
+  const nlohmann::json topo = read_json_file(topo_path);
+  if (!topo.contains("track_m") || !topo["track_m"].is_array() || topo["track_m"].empty()) {
+    throw std::runtime_error(topo_path.string() + ": field track_m: expected a list of [x, y, z]");
+  }
+  for (const nlohmann::json& p : topo["track_m"]) {
+    if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+        !p[2].is_number()) {
+      throw std::runtime_error(topo_path.string() + ": field track_m: expected [x, y, z], got " +
+                               p.dump());
+    }
+    saved.track.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+  }
+  return saved;
+}
 
 int run_topology_command(const TopologyCommandOptions& options) {
-  std::optional<OccupancyGrid> grid;
-  std::vector<std::uint8_t> classes;
-  std::vector<Eigen::Vector3d> track;
+  SavedMaps saved;
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();
   try {
-    grid.emplace(OccupancyGrid::load(options.from / "metric_map.grid"));
-    classes = load_voxel_classes(options.from / "semantic_classes.bin", grid->spec().voxel_count());
-    const std::filesystem::path topo_path = options.from / "topology.json";
-    const nlohmann::json topo = read_json(topo_path);
-    if (!topo.contains("track_m") || !topo["track_m"].is_array() || topo["track_m"].empty()) {
-      throw std::runtime_error(topo_path.string() +
-                               ": field track_m: expected a list of [x, y, z]");
-    }
-    for (const nlohmann::json& p : topo["track_m"]) {
-      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
-          !p[2].is_number()) {
-        throw std::runtime_error(topo_path.string() + ": field track_m: expected [x, y, z], got " +
-                                 p.dump());
-      }
-      track.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
-    }
+    saved = load_saved_maps(options.from);
     if (options.goal_m) {
       goal = *options.goal_m;
     } else {
       const std::filesystem::path report_path = options.from / "report.json";
-      const nlohmann::json report = read_json(report_path);
+      const nlohmann::json report = read_json_file(report_path);
       const nlohmann::json* g = report.contains("navigation") && report["navigation"].is_object() &&
                                         report["navigation"].contains("goal_m")
                                     ? &report["navigation"]["goal_m"]
@@ -68,14 +68,17 @@ int run_topology_command(const TopologyCommandOptions& options) {
     return 2;
   }
 
-  const TopologyBuild build = build_mission_topology(*grid, classes, track, options.topology);
+  const OccupancyGrid& grid = *saved.grid;
+  const std::vector<Eigen::Vector3d>& track = saved.track;
+  const TopologyBuild build = build_mission_topology(grid, saved.classes, track, options.topology);
   const Topology& t = build.topology;
   const std::vector<size_t> parts = connected_part_sizes(t.nodes.size(), t.edges);
   std::printf(
       "topology: %zu nodes, %zu edges, %zu connected parts (largest %zu), %zu connector "
-      "nodes, %zu candidate edges (%zu refused by the footprint test); %.0f ms\n",
+      "nodes (%zu detours joined), %zu candidate edges (%zu refused by the footprint test); %.0f "
+      "ms\n",
       t.nodes.size(), t.edges.size(), parts.size(), parts.empty() ? size_t(0) : parts[0],
-      t.connector_nodes, t.candidate_edges, t.rejected_blocked, build.build_ms);
+      t.connector_nodes, t.detours_joined, t.candidate_edges, t.rejected_blocked, build.build_ms);
 
   // Plan as the navigator does, from where the track ends.
   Navigator navigator(ControllerParams{}, NavigationOptions{}, t, build.map, goal);
@@ -84,7 +87,7 @@ int run_topology_command(const TopologyCommandOptions& options) {
   const nlohmann::json plan = navigator.report();
   const std::vector<int>& path = navigator.first_plan();
   const std::filesystem::path out = options.out.empty() ? options.from / "rebuilt" : options.out;
-  write_topology_exports(out, build, *grid, path);
+  write_topology_exports(out, build, grid, path);
   if (path.empty()) {
     std::printf("plan: goal (%.2f, %.2f) not planned: %s (nearest node to it: %d)\n", goal.x(),
                 goal.y(), plan.value("end_reason", std::string("?")).c_str(),

@@ -6,10 +6,13 @@
 
 #include <filesystem>
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "app/topology_mapper.hpp"
+#include "mapping/occupancy_grid.hpp"
 
 namespace rescue {
 
@@ -19,6 +22,17 @@ struct TopologyCommandOptions {
   TopologyOptions topology;
   std::optional<Eigen::Vector2d> goal_m;  // empty: the goal in <from>/report.json
 };
+
+// A finished mission's saved maps: metric_map.grid, semantic_classes.bin and the track in
+// topology.json (std::runtime_error naming the file and field when one is missing or bad).
+struct SavedMaps {
+  std::optional<OccupancyGrid> grid;
+  std::vector<std::uint8_t> classes;
+  std::vector<Eigen::Vector3d> track;
+};
+SavedMaps load_saved_maps(const std::filesystem::path& from);
+// A JSON file (std::runtime_error naming it when it cannot be read or parsed).
+nlohmann::json read_json_file(const std::filesystem::path& path);
 
 // Prints the graph's size, its connected parts and the plan; returns the exit code: 0 planned,
 // 3 the goal is not reachable on the graph, 2 for missing or bad input (message on stderr).

@@ -89,6 +89,7 @@ nlohmann::json topology_report(const TopologyBuild& build, const ArenaModel& mod
           {"floor_cells", t.floor_cells},
           {"floor_cells_covered", t.floor_cells_covered},
           {"connector_nodes", t.connector_nodes},
+          {"detours_joined", t.detours_joined},
           {"build_ms", build.build_ms}};
 }
 

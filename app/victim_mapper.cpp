@@ -59,6 +59,21 @@ std::vector<Eigen::Vector3d> VictimMapper::found_positions() const {
   return positions;
 }
 
+std::vector<TrackedVictim> VictimMapper::unconfirmed() const {
+  const std::vector<TrackedVictim> victims = tracker_.victims();
+  std::vector<TrackedVictim> open;
+  for (const TrackedVictim& t : tracker_.tracks()) {
+    if (int(t.frames.size()) >= options_.tracker.min_observations) continue;
+    if (std::any_of(victims.begin(), victims.end(), [&](const TrackedVictim& v) {
+          return (v.position_m - t.position_m).head<2>().norm() < options_.tracker.merge_radius_m;
+        })) {
+      continue;
+    }
+    open.push_back(t);
+  }
+  return open;
+}
+
 void VictimMapper::keep_best_frames() {
   std::set<std::int64_t> wanted;
   for (const TrackedVictim& t : tracker_.tracks()) wanted.insert(t.best.frame);
@@ -96,19 +111,11 @@ nlohmann::json VictimMapper::report(const ArenaModel& model) const {
                                  [&](const VictimMatch& m) { return m.truth == int(t); });
     if (!hit) missed.push_back(model.victims[t].victim_index);
   }
-  // Tracks seen too few times to be reported (a victim glimpsed in one or two frames, or a
-  // false detection), away from every reported victim: candidates for a second look.
-  nlohmann::json unconfirmed = nlohmann::json::array();
   const auto horizontal = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return (a - b).head<2>().norm();
   };
-  for (const TrackedVictim& t : tracker_.tracks()) {
-    if (int(t.frames.size()) >= options_.tracker.min_observations) continue;
-    if (std::any_of(victims.begin(), victims.end(), [&](const TrackedVictim& v) {
-          return horizontal(v.position_m, t.position_m) < options_.tracker.merge_radius_m;
-        })) {
-      continue;
-    }
+  nlohmann::json unconfirmed_list = nlohmann::json::array();
+  for (const TrackedVictim& t : unconfirmed()) {
     nlohmann::json entry = {{"position_m", {t.position_m.x(), t.position_m.y(), t.position_m.z()}},
                             {"frames", t.frames.size()},
                             {"confidence", t.best_score},
@@ -118,7 +125,7 @@ nlohmann::json VictimMapper::report(const ArenaModel& model) const {
         entry["true_victim"] = model.victims[k].victim_index;
       }
     }
-    unconfirmed.push_back(entry);
+    unconfirmed_list.push_back(entry);
   }
   const DetectorConfig& c = detector_.config();
   return {{"true_count", score.true_count},
@@ -129,7 +136,7 @@ nlohmann::json VictimMapper::report(const ArenaModel& model) const {
           {"max_error_m", score.max_error_m},
           {"all_found", score.found == score.true_count},
           {"list", list},
-          {"unconfirmed", unconfirmed},
+          {"unconfirmed", unconfirmed_list},
           {"min_observations", options_.tracker.min_observations},
           {"detector",
            {{"network", c.name},

@@ -44,6 +44,9 @@ class VictimMapper {
   size_t found() const { return tracker_.victims().size(); }
   // Their positions (map frame).
   std::vector<Eigen::Vector3d> found_positions() const;
+  // Tracks seen too few times to be reported (a victim glimpsed in one or two frames, or a
+  // false detection), away from every reported victim: candidates for a second look.
+  std::vector<TrackedVictim> unconfirmed() const;
   // The detections of the last frame the detector ran on (for the video).
   const std::vector<Detection>& last_detections() const { return last_detections_; }
 

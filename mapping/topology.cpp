@@ -428,15 +428,44 @@ Topology build_topology(const std::vector<Segment>& segments, const Traversabili
     }
   }
 
+  // Connectors along a cell path from node `from_node` towards node `to_node`, each as far
+  // along it as a straight drive from the one before reaches, and the joins between them:
+  // false when some stretch of the path no straight drive follows (nothing joined to to_node).
+  const auto connect_along = [&](const std::vector<size_t>& path, size_t from_node,
+                                 size_t to_node) {
+    size_t previous = from_node, k = 0;
+    while (!joinable(at(previous), at(to_node))) {
+      size_t best = k;
+      for (size_t m = k + 1; m + 1 < path.size(); ++m) {
+        const Eigen::Vector2d q = map.centre_of(path[m]);
+        if ((q - at(previous)).norm() > params.max_edge_m) break;
+        if (joinable(at(previous), q)) best = m;
+      }
+      if (best == k) return false;
+      const Eigen::Vector2d q = map.centre_of(path[best]);
+      const CellKind kind = map.kind_at(q);
+      const int cls = kind == CellKind::inclined_ramp ? int(SegClass::inclined_ramp)
+                      : kind == CellKind::flat_ramp   ? int(SegClass::flat_ramp)
+                                                      : int(SegClass::floor);
+      const size_t added = groups.add();
+      topo.nodes.push_back(make_node(map, q, cls, -1));
+      ++topo.connector_nodes;
+      groups.join(previous, added), links.push_back({previous, added});
+      previous = added, k = best;
+    }
+    groups.join(previous, to_node), links.push_back({previous, to_node});
+    return true;
+  };
+  const auto cell_index = [&](const Eigen::Vector2d& p) { return map.index(map.cell_of(p)); };
+
   // Groups the free cells still join but no straight drive between nodes does (a bend in a
   // narrow passage): nodes along the cells' shortest path from the start's group to the
-  // nearest other group, each as far along it as a straight drive from the one before reaches.
+  // nearest other group.
   if (!topo.nodes.empty()) {
     size_t home = 0;
     for (size_t i = 1; i < topo.nodes.size(); ++i) {
       if ((at(i) - from).norm() < (at(home) - from).norm()) home = i;
     }
-    const auto cell_index = [&](const Eigen::Vector2d& p) { return map.index(map.cell_of(p)); };
     std::vector<std::uint8_t> given_up(topo.nodes.size(), 0);
     for (int round = 0; round < 256; ++round) {
       std::vector<size_t> sources;
@@ -455,37 +484,59 @@ Topology build_topology(const std::vector<Segment>& segments, const Traversabili
       }
       const std::vector<size_t> path = map.path_between(sources, target);
       if (path.empty()) break;
-      size_t previous = size_t(node_of[path.front()]);
       const size_t goal = size_t(node_of[path.back()]);
-      size_t k = 0;
-      bool joined = true;
-      while (!joinable(at(previous), at(goal))) {
-        size_t best = k;
-        for (size_t m = k + 1; m + 1 < path.size(); ++m) {
-          const Eigen::Vector2d q = map.centre_of(path[m]);
-          if ((q - at(previous)).norm() > params.max_edge_m) break;
-          if (joinable(at(previous), q)) best = m;
-        }
-        if (best == k) {
-          joined = false;
-          break;
-        }
-        const Eigen::Vector2d q = map.centre_of(path[best]);
-        const CellKind kind = map.kind_at(q);
-        const int cls = kind == CellKind::inclined_ramp ? int(SegClass::inclined_ramp)
-                        : kind == CellKind::flat_ramp   ? int(SegClass::flat_ramp)
-                                                        : int(SegClass::floor);
-        const size_t added = groups.add();
-        topo.nodes.push_back(make_node(map, q, cls, -1));
-        given_up.push_back(0);
-        ++topo.connector_nodes;
-        groups.join(previous, added), links.push_back({previous, added});
-        previous = added, k = best;
+      const bool joined = connect_along(path, size_t(node_of[path.front()]), goal);
+      given_up.resize(topo.nodes.size(), 0);
+      if (!joined) given_up[goal] = 1;
+    }
+  }
+
+  // Groups already joined can be joined the long way only (over a platform, while a passage
+  // round a wall's end has no node): near pairs whose free-cell path is much shorter than
+  // their distance over straight drives get connectors along it.
+  {
+    const size_t n0 = topo.nodes.size();
+    constexpr double kFar = std::numeric_limits<double>::infinity();
+    std::vector<std::vector<double>> graph(n0, std::vector<double>(n0, kFar));
+    for (size_t i = 0; i < n0; ++i) {
+      graph[i][i] = 0.0;
+      for (size_t j = i + 1; j < n0; ++j) {
+        if (joinable(at(i), at(j))) graph[i][j] = graph[j][i] = (at(i) - at(j)).norm();
       }
-      if (joined) {
-        groups.join(previous, goal), links.push_back({previous, goal});
-      } else {
-        given_up[goal] = 1;
+    }
+    for (size_t k = 0; k < n0; ++k) {  // Floyd-Warshall: a few hundred nodes at most
+      for (size_t i = 0; i < n0; ++i) {
+        if (graph[i][k] == kFar) continue;
+        for (size_t j = 0; j < n0; ++j)
+          graph[i][j] = std::min(graph[i][j], graph[i][k] + graph[k][j]);
+      }
+    }
+    std::vector<std::uint8_t> target(map.spec().cell_count(), 0);
+    for (size_t i = 0; i < n0; ++i) {
+      for (size_t j = i + 1; j < n0; ++j) {
+        const double straight = (at(i) - at(j)).norm();
+        const double worth = (graph[i][j] - params.detour_slack_m) / params.detour_ratio;
+        // A cell path is never shorter than the straight line: most pairs end here.
+        if (straight > params.max_edge_m || !(worth > straight)) continue;
+        if (!map.free_at(at(i)) || !map.free_at(at(j))) continue;
+        target[cell_index(at(j))] = 1;
+        double length = 0.0;
+        const std::vector<size_t> path =
+            map.path_between({cell_index(at(i))}, target, &length, worth);
+        target[cell_index(at(j))] = 0;
+        // Not across an inclined ramp: the straight drives' test passes a ramp's side slope,
+        // and the navigator tipped over on such connectors (small arena, seed 1, anchored).
+        const bool off_ramps = std::none_of(path.begin(), path.end(), [&](size_t c) {
+          return map.kind(c) == CellKind::inclined_ramp;
+        });
+        if (path.empty() || !off_ramps || !connect_along(path, i, j)) continue;
+        ++topo.detours_joined;
+        for (size_t a = 0; a < n0; ++a) {
+          for (size_t b = 0; b < n0; ++b) {
+            graph[a][b] = std::min({graph[a][b], graph[a][i] + length + graph[j][b],
+                                    graph[a][j] + length + graph[i][b]});
+          }
+        }
       }
     }
   }

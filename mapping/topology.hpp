@@ -62,6 +62,11 @@ struct TopologyParams {
   // Each floor node's nearest nodes it can drive to become candidate edges (ramp nodes: all).
   int neighbours = 6;
   int max_mst_reruns = 20;
+  // Two nodes within max_edge_m whose free cells join them by a path this many times shorter
+  // (after detour_slack_m) than the straight drives between nodes do get connectors along
+  // that path: a passage round a wall's end the cover left without a node.
+  double detour_ratio = 1.5;
+  double detour_slack_m = 0.5;
   bool keep_all_free_edges = false;  // true: the tree and every edge both tests pass
 };
 
@@ -75,8 +80,9 @@ struct Topology {
   int mst_reruns = 0;           // spanning trees rebuilt with raised weights
   size_t floor_cells = 0, floor_cells_covered = 0;  // reachable floor cells, and covered ones
   // Nodes added to join groups of nodes the cover left apart (a lattice point seen from two
-  // groups, or points along the free cells' shortest path between them).
+  // groups, or points along the free cells' shortest path between them or past a detour).
   size_t connector_nodes = 0;
+  size_t detours_joined = 0;  // node pairs joined by connectors where the graph went round
 };
 
 // Places the nodes and edges over the segments. Walls are the cells holding wall-class voxels

@@ -564,12 +564,13 @@ size_t TraversabilityMap::dijkstra(const std::vector<size_t>& sources, std::vect
 
 std::vector<size_t> TraversabilityMap::path_between(const std::vector<size_t>& sources,
                                                     const std::vector<std::uint8_t>& target,
-                                                    double* length_m) const {
+                                                    double* length_m, double max_length_m) const {
   constexpr size_t kNone = std::numeric_limits<size_t>::max();
   std::vector<double> dist;
   std::vector<size_t> previous;
-  const size_t end = dijkstra(sources, dist, previous, [&](size_t i) { return target[i] != 0; });
-  if (end == kNone) return {};
+  const size_t end = dijkstra(sources, dist, previous,
+                              [&](size_t i) { return target[i] != 0 || dist[i] > max_length_m; });
+  if (end == kNone || !target[end] || dist[end] > max_length_m) return {};
   std::vector<size_t> path;
   for (size_t c = end; c != kNone; c = previous[c]) path.push_back(c);
   std::reverse(path.begin(), path.end());

@@ -5,6 +5,7 @@
 // yardstick), then used for the topological map's edge checks and shortest paths.
 
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -184,10 +185,12 @@ class TraversabilityMap {
   // steps of at most max_step_m (Dijkstra); a negative value when there is none.
   double shortest_path_m(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const;
   // The shortest such path from any of the source cells to a cell marked in `target` (cell
-  // indices, source first; empty when none), and its length.
-  std::vector<size_t> path_between(const std::vector<size_t>& sources,
-                                   const std::vector<std::uint8_t>& target,
-                                   double* length_m = nullptr) const;
+  // indices, source first; empty when none, or when it is longer than max_length_m: the
+  // search stops there), and its length.
+  std::vector<size_t> path_between(
+      const std::vector<size_t>& sources, const std::vector<std::uint8_t>& target,
+      double* length_m = nullptr,
+      double max_length_m = std::numeric_limits<double>::infinity()) const;
   // Length of the shortest such path from any of the source cells to every cell (infinity
   // where there is none) and, with `previous`, each cell's predecessor on it (SIZE_MAX at the
   // sources and the cells not reached).

@@ -15,7 +15,7 @@ expect_exit() {  # expected_status description command...
 }
 
 for cmd in mission frames bench check arena-gen dataset train-seg eval-seg bench-seg train-det \
-  eval-det bench-det topology scenario grid-info; do
+  eval-det bench-det topology traversability scenario grid-info; do
   expect_exit 0 "$cmd --help" "$rescue" "$cmd" --help
   grep -q -- "--" "$work/stdout" || fail "$cmd --help printed no options"
 done
@@ -89,6 +89,8 @@ mkdir -p "$work/no_mission"
 expect_exit 2 "topology on a folder with no mission in it" "$rescue" topology "$work/no_mission"
 grep -q "no_mission/metric_map.grid" "$work/stderr" || fail "topology error: $(cat "$work/stderr")"
 [[ ! -e "$work/no_mission/rebuilt" ]] || fail "a refused topology wrote its exports"
+expect_exit 2 "traversability on a folder with no mission in it" "$rescue" traversability "$work/no_mission"
+grep -q "no_mission/metric_map.grid" "$work/stderr" || fail "traversability error: $(cat "$work/stderr")"
 
 expect_exit 0 "check the shipped arenas" "$rescue" check "$assets/arenas/small_6x4.yaml"
 expect_exit 0 "check the large arena" "$rescue" check "$assets/arenas/large_52x15.yaml"

@@ -284,6 +284,42 @@ TEST(Explorer, ATiltHeldForManyTicksIsOneReflex) {
   EXPECT_EQ(explorer.report()["tilt_reflexes"], 2);
 }
 
+TEST(Explorer, AVictimGlimpsedIsLookedAtOnceFromWhereTheRobotSeesIt) {
+  // A lead the detector never confirms, right beside the wall stub's far side (x 3, y < 2.4):
+  // the robot starts on the near side.
+  const Eigen::Vector2d lead(3.4, 1.0);
+  const auto explore = [&](bool second_looks) {
+    FakeWorld world;
+    ExplorationOptions options;
+    options.second_looks = second_looks;
+    Explorer explorer(ControllerParams{}, options, [&](bool) { return world.map(); });
+    explorer.set_leads([&] { return std::vector<Eigen::Vector2d>{lead}; });
+    world.run(explorer, 900.0);
+    EXPECT_EQ(explorer.end_reason(), "explored") << explorer.report().dump(2);
+    return std::make_pair(explorer.report(), world.truth_map());
+  };
+  const auto [off, unused] = explore(false);
+  for (const nlohmann::json& t : off["targets"]) EXPECT_FALSE(t["lead"].get<bool>());
+  const auto [on, truth] = explore(true);
+  EXPECT_EQ(on["second_looks"]["looked_at"], 1) << on.dump(2);
+  int leads = 0;
+  for (const nlohmann::json& t : on["targets"]) {
+    if (!t["lead"].get<bool>()) continue;
+    ++leads;
+    EXPECT_EQ(t["outcome"], "lead_looked_at");
+    const Eigen::Vector2d goal(t["goal_m"][0].get<double>(), t["goal_m"][1].get<double>());
+    EXPECT_NEAR((Eigen::Vector2d(t["look_at_m"][0], t["look_at_m"][1]) - lead).norm(), 0.0, 1e-9);
+    const double range = (goal - lead).norm();
+    EXPECT_GE(range, ExplorationOptions{}.lead_range_min_m - 1e-9);
+    EXPECT_LE(range, ExplorationOptions{}.lead_range_max_m + 1e-9);
+    // Round the stub: no wall cell between the goal and the lead.
+    for (double a = 0.0; a <= 1.0; a += 0.01) {
+      EXPECT_NE(truth.kind_at(goal + a * (lead - goal)), CellKind::obstacle) << goal.transpose();
+    }
+  }
+  EXPECT_EQ(leads, 1);  // once: a lead never confirmed is not driven to again
+}
+
 TEST(Explorer, ARobotThatCannotMoveEndsWithThatReason) {
   FakeWorld world;
   world.can_move = false;

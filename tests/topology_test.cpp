@@ -9,10 +9,12 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <sstream>
 
 #include "app/mission.hpp"
 #include "app/navigator.hpp"
 #include "app/topology_mapper.hpp"
+#include "app/traversability_cmd.hpp"
 #include "app/truth_map.hpp"
 #include "mapping/topology.hpp"
 #include "perception/seg_dataset.hpp"
@@ -256,6 +258,64 @@ TraversabilityMap wall_map() {
   for (int y = 0; y < 22; ++y) kind[size_t(y) * 40 + 20] = CellKind::obstacle;
   return TraversabilityMap(spec, kind, std::vector<float>(spec.cell_count(), 0.0f),
                            TraversabilityParams{});
+}
+
+// Distances over the nodes that straight drives join (Floyd-Warshall).
+std::vector<std::vector<double>> drive_distances(const Topology& topo, const TraversabilityMap& map,
+                                                 double max_edge_m) {
+  const size_t n = topo.nodes.size();
+  std::vector<std::vector<double>> d(n, std::vector<double>(n, 1e18));
+  for (size_t i = 0; i < n; ++i) {
+    d[i][i] = 0.0;
+    for (size_t j = 0; j < n; ++j) {
+      const Eigen::Vector2d a = topo.nodes[i].position_m.head<2>(),
+                            b = topo.nodes[j].position_m.head<2>();
+      if (i != j && (a - b).norm() <= max_edge_m && map.segment_drivable(a, b))
+        d[i][j] = (a - b).norm();
+    }
+  }
+  for (size_t k = 0; k < n; ++k)
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = 0; j < n; ++j) d[i][j] = std::min(d[i][j], d[i][k] + d[k][j]);
+  return d;
+}
+
+TEST(Topology, NearNodesAreNotJoinedOnlyTheLongWayRound) {
+  // 8 x 4 m of floor, a wall across x = 4 with a 1 m gap at y 0.4-1.4 and open above y = 3.2:
+  // the cover leaves no node in the gap nor round the wall's top end, and near nodes on either
+  // side were joined only the long way, through the other opening.
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(80, 40);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int y = 0; y < 32; ++y)
+    if (y < 4 || y >= 14) kind[size_t(y) * 80 + 40] = CellKind::obstacle;
+  const TraversabilityMap map(spec, kind, std::vector<float>(spec.cell_count(), 0.0f),
+                              TraversabilityParams{});
+  // The most a pair of nodes within max_edge_m drives beyond ratio x its free-cell path.
+  const auto worst_excess = [&](double detour_ratio) {
+    TopologyParams params;
+    params.detour_ratio = detour_ratio;
+    const Topology topo = build_topology({}, map, std::vector<std::uint8_t>(spec.cell_count(), 0),
+                                         Eigen::Vector2d(0.5, 0.5), params);
+    const auto d = drive_distances(topo, map, params.max_edge_m);
+    double worst = -1e9;
+    for (size_t i = 0; i < topo.nodes.size(); ++i) {
+      for (size_t j = i + 1; j < topo.nodes.size(); ++j) {
+        const Eigen::Vector2d a = topo.nodes[i].position_m.head<2>(),
+                              b = topo.nodes[j].position_m.head<2>();
+        if ((a - b).norm() > params.max_edge_m) continue;
+        const double cells = map.shortest_path_m(a, b);
+        if (cells > 0) worst = std::max(worst, d[i][j] - (1.5 * cells + params.detour_slack_m));
+      }
+    }
+    return std::pair{worst, topo.detours_joined};
+  };
+  const auto [without, none] = worst_excess(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(none, 0u);
+  EXPECT_GT(without, 3.0);  // measured 4.08 m beyond 1.5 x the cells' path + 0.5 m
+  const auto [with, joined] = worst_excess(1.5);
+  EXPECT_GE(joined, 2u);  // the gap and the top end
+  EXPECT_LE(with, 0.0);   // measured -0.55 m
 }
 
 TEST(Traversability, ShortestPathGoesRoundAWallAndStepsAreRefused) {
@@ -588,6 +648,37 @@ TEST(Navigation, SmallArenaMissionReachesTheGoalOverItsOwnMaps) {
   EXPECT_LT(n["path_ratio"].get<double>(), 1.5);
   EXPECT_GT(n["path_ratio"].get<double>(), 0.9);
   EXPECT_GT(t["history"].size(), 1u);  // the graph grew during the drive
+}
+
+TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "trav_cmd";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  TraversabilityCommandOptions options;
+  options.from = dir;
+  EXPECT_EQ(run_traversability_command(options), 2);  // nothing saved there yet
+  const HandScene s = hand_scene();
+  s.grid.save(dir / "metric_map.grid");
+  save_voxel_classes(dir / "semantic_classes.bin", s.classes);
+  std::ofstream(dir / "topology.json") << R"({"track_m": [[0.6, 2.7, 0.0]]})";
+  std::ofstream(dir / "report.json") << R"({"victims": {"list": []}})";
+  options.region_m = {0.0, 6.0, 0.0, 5.0};
+  ::testing::internal::CaptureStdout();
+  ASSERT_EQ(run_traversability_command(options), 0);
+  std::istringstream out(::testing::internal::GetCapturedStdout());
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(out, line);) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 1u + 2u + 50u + 1u);  // legend, 2 label rows, 50 cell rows, areas
+  // A cell's character: row 3 is y 4.95 (north first), column 7 + x index.
+  const auto at = [&](double x, double y) {
+    return rows[size_t(3 + int((5.0 - y) / 0.1))][size_t(7 + int(x / 0.1))];
+  };
+  EXPECT_EQ(at(0.65, 2.75), '0');  // the track's end: floor reached, at 0 m
+  EXPECT_EQ(at(4.45, 1.55), '3');  // the 2.4 m flat ramp, up its inclined ramp
+  // The 1.2 m flat ramp: no ramp reaches it, its inside free but not reached.
+  EXPECT_EQ(at(1.65, 3.75), 'p');
+  EXPECT_EQ(at(4.45, 0.75), 'F');  // 0.15 m from the flat ramp's side: the margin blocks it
+  EXPECT_NE(rows.back().find("m^2 free"), std::string::npos);
 }
 
 TEST(Topology, ClassesFileRoundTripsAndRefusesAForeignOrShortOne) {

@@ -10,7 +10,10 @@ sensing:
 expect:
   - route_completed == true
   - navigation.goal_reached == true
-  - odometry.position_error_m >= 0.2
+  # The navigation's own drive (odometry restarted at the start): 0.077 m over its 5.8 m with
+  # the fault, 0.030 m without (small_6x4, seed 1); it was over 0.2 m on the longer path the
+  # graph took before the topology's detour connectors.
+  - odometry.position_error_m >= 0.05
   - victims.found == 4
   - victims.max_error_m <= 0.35
   - metric_map.occupied_precision >= 0.75

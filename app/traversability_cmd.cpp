@@ -1,0 +1,135 @@
+#include "app/traversability_cmd.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "app/topology_cmd.hpp"
+#include "mapping/topology.hpp"
+
+namespace rescue {
+
+namespace {
+
+char kind_letter(CellKind k) {
+  switch (k) {
+    case CellKind::unknown:
+      return '.';
+    case CellKind::floor:
+      return 'f';
+    case CellKind::inclined_ramp:
+      return 'r';
+    case CellKind::flat_ramp:
+      return 'p';
+    case CellKind::obstacle:
+      return '#';
+  }
+  return '?';
+}
+
+}  // namespace
+
+int run_traversability_command(const TraversabilityCommandOptions& options) {
+  SavedMaps saved;
+  std::vector<Eigen::Vector2d> victims;
+  try {
+    saved = load_saved_maps(options.from);
+    if (options.with_victims) {
+      const std::filesystem::path report_path = options.from / "report.json";
+      const nlohmann::json report = read_json_file(report_path);
+      if (report.contains("victims") && report["victims"].is_object() &&
+          report["victims"].contains("list")) {
+        for (const nlohmann::json& v : report["victims"]["list"]) {
+          const nlohmann::json& p = v.value("position_m", nlohmann::json());
+          if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number()) {
+            throw std::runtime_error(report_path.string() +
+                                     ": field victims.list[].position_m: expected [x, y, z]");
+          }
+          victims.emplace_back(p[0].get<double>(), p[1].get<double>());
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rescue traversability: %s\n", e.what());
+    return 2;
+  }
+  const OccupancyGrid& grid = *saved.grid;
+  std::vector<std::uint8_t> classes = saved.classes;
+  fill_unclassified(grid, classes);
+  // As the mission's explorer builds it (app/mission.cpp), but for the start's assumed floor.
+  TraversabilityParams params = options.params;
+  params.level_wheels_on_paths = true;
+  params.ramp_sides_are_drops = true;
+  TraversabilityMap map = TraversabilityMap::from_maps(grid, classes, params);
+  map.mark_driven(saved.track, options.track_radius_m);
+  for (const Eigen::Vector2d& v : victims) {
+    if (!map.kind_within(v, options.victim_block_m,
+                         [](CellKind k) { return k == CellKind::obstacle; })) {
+      map.mark_obstacle(v, options.victim_block_m);
+    }
+  }
+  map.update_margins();
+
+  Eigen::Vector2d from = options.from_m ? *options.from_m : saved.track.back().head<2>();
+  // Beside a wall the robot's own cell may be blocked by the margin: the nearest free one, as
+  // the explorer plans from.
+  Eigen::Vector2d nearest = from;
+  if (map.nearest_free(from, 0.5, nearest)) from = nearest;
+  const std::vector<std::uint8_t> reach = map.reachable_from(from);
+  const CellSpec& spec = map.spec();
+  const Eigen::Vector2d lo = spec.origin_m;
+  const Eigen::Vector2d hi = lo + spec.resolution_m * spec.dims.cast<double>();
+  std::array<double, 4> r = options.region_m.value_or(std::array{lo.x(), hi.x(), lo.y(), hi.y()});
+  const Eigen::Vector2i c0 = map.cell_of({std::max(r[0], lo.x()), std::max(r[2], lo.y())});
+  const Eigen::Vector2i c1 =
+      map.cell_of({std::min(r[1], hi.x() - 1e-6), std::min(r[3], hi.y() - 1e-6)});
+  if (c1.x() < c0.x() || c1.y() < c0.y()) {
+    std::fprintf(stderr,
+                 "rescue traversability: --region: expected x0 < x1, y0 < y1 inside the map\n");
+    return 2;
+  }
+  std::printf(
+      "legend: per cell, a digit: free and reached from (%.2f, %.2f), its surface height in "
+      "tenths of a metre (9: 0.9 m and above); lower-case f r p: free, not reached (floor, "
+      "inclined ramp, flat ramp); upper-case F R P and #: blocked by the margins (# an "
+      "obstacle); '.': unknown\n",
+      from.x(), from.y());
+  // Column labels: the tens and units of the cell's x in tenths of a metre.
+  for (int row = 0; row < 2; ++row) {
+    std::printf("%7s", row == 0 ? "x" : "");
+    for (int x = c0.x(); x <= c1.x(); ++x) {
+      const int tenths =
+          int(std::lround(map.centre_of(Eigen::Vector2i(x, c0.y())).x() * 10.0 - 0.5));
+      std::printf("%c", row == 0 ? (tenths % 10 == 0 ? char('0' + (tenths / 10) % 10) : ' ')
+                                 : char('0' + ((tenths % 10) + 10) % 10));
+    }
+    std::printf("\n");
+  }
+  size_t free_cells = 0, reached = 0;
+  for (int y = c1.y(); y >= c0.y(); --y) {
+    std::printf("%6.2f ", map.centre_of(Eigen::Vector2i(c0.x(), y)).y());
+    for (int x = c0.x(); x <= c1.x(); ++x) {
+      const size_t i = map.index({x, y});
+      const CellKind k = map.kind(i);
+      char ch = kind_letter(k);
+      if (k != CellKind::unknown && k != CellKind::obstacle) {
+        if (!map.free(i)) {
+          ch = char(ch - 'a' + 'A');
+        } else if (reach[i]) {
+          ch = char('0' + std::clamp(int(std::lround(map.surface_z_m(i) * 10.0)), 0, 9));
+        }
+      }
+      free_cells += map.free(i);
+      reached += reach[i] != 0;
+      std::printf("%c", ch);
+    }
+    std::printf("\n");
+  }
+  const double cell_m2 = spec.resolution_m * spec.resolution_m;
+  std::printf("region: %.1f m^2 free, %.1f m^2 of it reached; %zu victims marked\n",
+              cell_m2 * double(free_cells), cell_m2 * double(reached), victims.size());
+  return 0;
+}
+
+}  // namespace rescue

@@ -1,0 +1,33 @@
+#pragma once
+// `rescue traversability`: the map the explorer plans on, rebuilt from a finished mission's
+// saved maps and printed cell by cell over a region: what each cell is, whether the margins
+// block it, its height, and whether the robot reaches it from a point. For reading why a way
+// is closed without driving the arena again.
+
+#include <array>
+#include <filesystem>
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "mapping/traversability.hpp"
+
+namespace rescue {
+
+struct TraversabilityCommandOptions {
+  std::filesystem::path from;  // a mission's output folder (OUT/<arena>)
+  // x0 x1 y0 y1 (m); empty: the whole map.
+  std::optional<std::array<double, 4>> region_m;
+  // Reachability from here; empty: from where the track ends.
+  std::optional<Eigen::Vector2d> from_m;
+  TraversabilityParams params;  // the explorer's rules are set on top (level wheels, ramp sides)
+  bool with_victims = true;     // the found victims (report.json) as the explorer's obstacles
+  double victim_block_m = 0.3;
+  double track_radius_m = 0.25;
+};
+
+// Prints the legend, the region's rows (north at the top) and the areas; returns 0, or 2 for
+// missing or bad input (message on stderr).
+int run_traversability_command(const TraversabilityCommandOptions& options);
+
+}  // namespace rescue
