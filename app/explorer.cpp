@@ -183,8 +183,6 @@ bool Explorer::choose_lead(const Pose2& pose, double t_s) {
     }
   }
   if (open.empty()) return false;
-  // Each lead once: one with no cell to look from now is not searched again at every plan.
-  leads_tried_.insert(leads_tried_.end(), open.begin(), open.end());
   narrow_ = false;
   refresh_map(false);
   const Eigen::Vector2d p(pose.x_m, pose.y_m);
@@ -202,11 +200,13 @@ bool Explorer::choose_lead(const Pose2& pose, double t_s) {
     }
     return true;
   };
+  // Each lead's nearest cell to look from; the nearest of those is the target.
   size_t best = kNone;
   Eigen::Vector2d best_lead = Eigen::Vector2d::Zero();
   const int r = int(std::ceil(options_.lead_range_max_m / res));
   for (const Eigen::Vector2d& lead : open) {
     const Eigen::Vector2i centre = map_->cell_of(lead);
+    size_t nearest = kNone;
     for (int dy = -r; dy <= r; ++dy) {
       for (int dx = -r; dx <= r; ++dx) {
         const Eigen::Vector2i c(centre.x() + dx, centre.y() + dy);
@@ -214,15 +214,21 @@ bool Explorer::choose_lead(const Pose2& pose, double t_s) {
         const size_t i = map_->index(c);
         const double range = (map_->centre_of(i) - lead).norm();
         if (!std::isfinite(dist[i]) || range < options_.lead_range_min_m ||
-            range > options_.lead_range_max_m || (best != kNone && dist[i] >= dist[best]) ||
+            range > options_.lead_range_max_m || (nearest != kNone && dist[i] >= dist[nearest]) ||
             !in_view(map_->centre_of(i), lead)) {
           continue;
         }
-        best = i, best_lead = lead;
+        nearest = i;
       }
+    }
+    // Each lead once: one with no cell to look from now is not searched again at every plan.
+    if (nearest == kNone) leads_tried_.push_back(lead);
+    if (nearest != kNone && (best == kNone || dist[nearest] < dist[best])) {
+      best = nearest, best_lead = lead;
     }
   }
   if (best == kNone) return false;
+  leads_tried_.push_back(best_lead);
   lead_target_ = true;
   goal_cell_ = best;
   goal_m_ = map_->centre_of(best);

@@ -284,16 +284,17 @@ TEST(Explorer, ATiltHeldForManyTicksIsOneReflex) {
   EXPECT_EQ(explorer.report()["tilt_reflexes"], 2);
 }
 
-TEST(Explorer, AVictimGlimpsedIsLookedAtOnceFromWhereTheRobotSeesIt) {
-  // A lead the detector never confirms, right beside the wall stub's far side (x 3, y < 2.4):
-  // the robot starts on the near side.
-  const Eigen::Vector2d lead(3.4, 1.0);
+TEST(Explorer, GlimpsedVictimsAreEachLookedAtOnceFromWhereTheRobotSeesThem) {
+  // Two leads the detector never confirms, listed together from the start: one right beside
+  // the wall stub's far side (x 3, y < 2.4; the robot starts on the near side), one in the
+  // room's north-west.
+  const std::vector<Eigen::Vector2d> leads = {{3.4, 1.0}, {1.0, 3.4}};
   const auto explore = [&](bool second_looks) {
     FakeWorld world;
     ExplorationOptions options;
     options.second_looks = second_looks;
     Explorer explorer(ControllerParams{}, options, [&](bool) { return world.map(); });
-    explorer.set_leads([&] { return std::vector<Eigen::Vector2d>{lead}; });
+    explorer.set_leads([&] { return leads; });
     world.run(explorer, 900.0);
     EXPECT_EQ(explorer.end_reason(), "explored") << explorer.report().dump(2);
     return std::make_pair(explorer.report(), world.truth_map());
@@ -301,23 +302,24 @@ TEST(Explorer, AVictimGlimpsedIsLookedAtOnceFromWhereTheRobotSeesIt) {
   const auto [off, unused] = explore(false);
   for (const nlohmann::json& t : off["targets"]) EXPECT_FALSE(t["lead"].get<bool>());
   const auto [on, truth] = explore(true);
-  EXPECT_EQ(on["second_looks"]["looked_at"], 1) << on.dump(2);
-  int leads = 0;
+  EXPECT_EQ(on["second_looks"]["looked_at"], 2) << on.dump(2);
+  std::vector<int> looks(leads.size(), 0);
   for (const nlohmann::json& t : on["targets"]) {
     if (!t["lead"].get<bool>()) continue;
-    ++leads;
     EXPECT_EQ(t["outcome"], "lead_looked_at");
     const Eigen::Vector2d goal(t["goal_m"][0].get<double>(), t["goal_m"][1].get<double>());
-    EXPECT_NEAR((Eigen::Vector2d(t["look_at_m"][0], t["look_at_m"][1]) - lead).norm(), 0.0, 1e-9);
-    const double range = (goal - lead).norm();
+    const Eigen::Vector2d at(t["look_at_m"][0].get<double>(), t["look_at_m"][1].get<double>());
+    for (size_t k = 0; k < leads.size(); ++k) looks[k] += (at - leads[k]).norm() < 1e-9;
+    const double range = (goal - at).norm();
     EXPECT_GE(range, ExplorationOptions{}.lead_range_min_m - 1e-9);
     EXPECT_LE(range, ExplorationOptions{}.lead_range_max_m + 1e-9);
-    // Round the stub: no wall cell between the goal and the lead.
+    // No wall cell between the goal and the lead (round the stub for the first).
     for (double a = 0.0; a <= 1.0; a += 0.01) {
-      EXPECT_NE(truth.kind_at(goal + a * (lead - goal)), CellKind::obstacle) << goal.transpose();
+      EXPECT_NE(truth.kind_at(goal + a * (at - goal)), CellKind::obstacle) << goal.transpose();
     }
   }
-  EXPECT_EQ(leads, 1);  // once: a lead never confirmed is not driven to again
+  // Each once: a lead never confirmed is not driven to again.
+  EXPECT_EQ(looks, std::vector<int>({1, 1}));
 }
 
 TEST(Explorer, ARobotThatCannotMoveEndsWithThatReason) {
