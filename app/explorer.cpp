@@ -26,6 +26,25 @@ constexpr double kLeadFigureM = 0.35;
 
 }  // namespace
 
+TraversabilityParams explorer_traversability(const TraversabilityParams& base,
+                                             const ExplorationOptions& options) {
+  TraversabilityParams params = base;
+  params.level_wheels_on_paths = true;
+  params.ramp_sides_are_drops = true;
+  params.clearance_cost_m = options.path_clearance_m;
+  return params;
+}
+
+void mark_found_victims(TraversabilityMap& map, const std::vector<Eigen::Vector2d>& victims_m,
+                        const ExplorationOptions& options) {
+  const double r = options.victim_block_m;
+  for (const Eigen::Vector2d& v : victims_m) {
+    if (!map.kind_within(v, r, [](CellKind k) { return k == CellKind::obstacle; })) {
+      map.mark_obstacle(v, r);
+    }
+  }
+}
+
 Explorer::Explorer(const ControllerParams& controller, const ExplorationOptions& options,
                    MapSource maps)
     : controller_(controller), options_(options), maps_(std::move(maps)) {}

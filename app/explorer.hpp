@@ -98,6 +98,15 @@ struct ExplorationTarget {
   bool lead = false;
 };
 
+// The traversability rules of the map the explorer plans on, over the topology's `base`:
+// level wheels on paths, ramp sides as drops, and the exploration's path clearance.
+TraversabilityParams explorer_traversability(const TraversabilityParams& base,
+                                             const ExplorationOptions& options);
+// Found victims as obstacles of options.victim_block_m in the explorer's map, where the map
+// holds no obstacle within that already (a sitting one stands as high as a wall).
+void mark_found_victims(TraversabilityMap& map, const std::vector<Eigen::Vector2d>& victims_m,
+                        const ExplorationOptions& options);
+
 class Explorer {
  public:
   // The map the explorer plans on, as the maps are now; `final_check` when the explorer is

@@ -501,11 +501,9 @@ MissionResult run_mission(const MissionOptions& options) {
           }
           std::vector<std::uint8_t> classes = semantic->voxel_classes(mapper->grid());
           fill_unclassified(mapper->grid(), classes);
-          TraversabilityParams params = options.topology.traversability;
-          params.level_wheels_on_paths = true;
-          params.ramp_sides_are_drops = true;
-          params.clearance_cost_m = options.exploration.path_clearance_m;
-          TraversabilityMap map = TraversabilityMap::from_maps(mapper->grid(), classes, params);
+          TraversabilityMap map = TraversabilityMap::from_maps(
+              mapper->grid(), classes,
+              explorer_traversability(options.topology.traversability, options.exploration));
           // What the camera has seen, before what the robot assumes.
           record_coverage(map, sim.loop().sim_time_s(), sim.distance_m());
           map.mark_driven(track, options.topology.track_radius_m);
@@ -518,13 +516,10 @@ MissionResult run_mission(const MissionOptions& options) {
           // segmentation labels one lying down an inclined ramp, with sides a wheel climbs),
           // not where it holds it already (a sitting one stands as high as a wall).
           if (victims) {
-            const double r = options.exploration.victim_block_m;
-            for (const Eigen::Vector3d& v : victims->found_positions()) {
-              if (!map.kind_within(v.head<2>(), r,
-                                   [](CellKind k) { return k == CellKind::obstacle; })) {
-                map.mark_obstacle(v.head<2>(), r);
-              }
-            }
+            std::vector<Eigen::Vector2d> found;
+            for (const Eigen::Vector3d& v : victims->found_positions())
+              found.push_back(v.head<2>());
+            mark_found_victims(map, found, options.exploration);
           }
           return map;
         });
@@ -798,13 +793,11 @@ MissionResult run_mission(const MissionOptions& options) {
       // rebuild the maps of a run that ended stuck.
       if (classes.empty()) classes = semantic->voxel_classes(mapper->grid());
       save_voxel_classes(result.report_path.parent_path() / "semantic_classes.bin", classes);
-      nlohmann::json points = nlohmann::json::array();
-      for (const Eigen::Vector3d& p : track) points.push_back({p.x(), p.y(), p.z()});
       write_file_atomic(result.report_path.parent_path() / "topology.json",
                         nlohmann::json{{"nodes", nlohmann::json::array()},
                                        {"edges", nlohmann::json::array()},
                                        {"path", nlohmann::json::array()},
-                                       {"track_m", points}}
+                                       {"track_m", track_json(track)}}
                                 .dump(2) +
                             "\n");
     }

@@ -208,6 +208,12 @@ ColorImage traversability_image(const TraversabilityMap& map,
   return trav;
 }
 
+nlohmann::json track_json(const std::vector<Eigen::Vector3d>& track_m) {
+  nlohmann::json track = nlohmann::json::array();
+  for (const Eigen::Vector3d& p : track_m) track.push_back({p.x(), p.y(), p.z()});
+  return track;
+}
+
 void write_topology_exports(const std::filesystem::path& dir, const TopologyBuild& build,
                             const OccupancyGrid& grid, const std::vector<int>& path) {
   const std::vector<std::uint8_t>& voxel_classes = build.voxel_classes;
@@ -221,8 +227,7 @@ void write_topology_exports(const std::filesystem::path& dir, const TopologyBuil
   }
   for (const TopoEdge& e : t.edges)
     edges.push_back({{"a", e.a}, {"b", e.b}, {"weight_m", e.weight_m}});
-  nlohmann::json track = nlohmann::json::array();
-  for (const Eigen::Vector3d& p : build.track_m) track.push_back({p.x(), p.y(), p.z()});
+  const nlohmann::json track = track_json(build.track_m);
   write_file_atomic(
       dir / "topology.json",
       nlohmann::json{{"nodes", nodes}, {"edges", edges}, {"path", path}, {"track_m", track}}.dump(

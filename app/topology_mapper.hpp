@@ -66,6 +66,9 @@ constexpr int kCellPixels = 8;
 void paint_cell(ColorImage& image, const TraversabilityMap& map, const Eigen::Vector2i& cell,
                 Rgb8 colour);
 
+// The driven track as topology.json holds it (`track_m`: [[x, y, z], ...]).
+nlohmann::json track_json(const std::vector<Eigen::Vector3d>& track_m);
+
 // topology.json (nodes with class and position, edges with weights, the track), topology.graphml,
 // topology.png (the graph and `path` over the top-down semantic map, nodes coloured by class)
 // and traversability.png.

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "app/explorer.hpp"
 #include "app/topology_cmd.hpp"
 #include "mapping/topology.hpp"
 
@@ -58,17 +59,11 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
   std::vector<std::uint8_t> classes = saved.classes;
   fill_unclassified(grid, classes);
   // As the mission's explorer builds it (app/mission.cpp), but for the start's assumed floor.
-  TraversabilityParams params = options.params;
-  params.level_wheels_on_paths = true;
-  params.ramp_sides_are_drops = true;
-  TraversabilityMap map = TraversabilityMap::from_maps(grid, classes, params);
+  const ExplorationOptions exploration;
+  TraversabilityMap map = TraversabilityMap::from_maps(
+      grid, classes, explorer_traversability(options.params, exploration));
   map.mark_driven(saved.track, options.track_radius_m);
-  for (const Eigen::Vector2d& v : victims) {
-    if (!map.kind_within(v, options.victim_block_m,
-                         [](CellKind k) { return k == CellKind::obstacle; })) {
-      map.mark_obstacle(v, options.victim_block_m);
-    }
-  }
+  mark_found_victims(map, victims, exploration);
   map.update_margins();
 
   Eigen::Vector2d from = options.from_m ? *options.from_m : saved.track.back().head<2>();

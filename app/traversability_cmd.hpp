@@ -20,10 +20,9 @@ struct TraversabilityCommandOptions {
   std::optional<std::array<double, 4>> region_m;
   // Reachability from here; empty: from where the track ends.
   std::optional<Eigen::Vector2d> from_m;
-  TraversabilityParams params;  // the explorer's rules are set on top (level wheels, ramp sides)
-  bool with_victims = true;     // the found victims (report.json) as the explorer's obstacles
-  double victim_block_m = 0.3;
-  double track_radius_m = 0.25;
+  TraversabilityParams params;   // the explorer's rules are set on top (level wheels, ramp sides)
+  bool with_victims = true;      // the found victims (report.json) as the explorer's obstacles
+  double track_radius_m = 0.25;  // TopologyOptions::track_radius_m
 };
 
 // Prints the legend, the region's rows (north at the top) and the areas; returns 0, or 2 for
