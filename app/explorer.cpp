@@ -158,7 +158,8 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
     const auto looked = std::find_if(looked_.begin(), looked_.end(), [&](const Looked& l) {
       return (l.at_m - c.look_at_m).norm() <= kSameFrontierM;
     });
-    if (looked != looked_.end() && looked->times >= options_.max_attempts) {
+    if (looked != looked_.end() && (looked->times >= options_.max_attempts ||
+                                    looked->unreachable >= options_.max_unreachable)) {
       // Looked at often enough: what is left there cannot be seen from where the robot goes.
       const Eigen::Vector2i a = map_->cell_of(looked->at_m);
       for (int dy = -r; dy <= r; ++dy) {
@@ -353,18 +354,17 @@ bool Explorer::target_still_open() const {
 
 void Explorer::give_up_target(const std::string& outcome) {
   if (!targets_.empty() && targets_.back().outcome == "running") targets_.back().outcome = outcome;
-  if (!lead_target_) count_attempt();  // as a look: the map may open the way later, not for ever
+  // As a look (the map may open the way later, not for ever); a path closed on the way counts
+  // apart.
+  if (!lead_target_) count_attempt(outcome == "unreachable");
 }
 
-void Explorer::count_attempt() {
-  const auto looked = std::find_if(looked_.begin(), looked_.end(), [&](const Looked& l) {
+void Explorer::count_attempt(bool unreachable) {
+  auto looked = std::find_if(looked_.begin(), looked_.end(), [&](const Looked& l) {
     return (l.at_m - look_at_m_).norm() <= kSameFrontierM;
   });
-  if (looked != looked_.end()) {
-    ++looked->times;
-  } else {
-    looked_.push_back({look_at_m_, 1});
-  }
+  if (looked == looked_.end()) looked = looked_.insert(looked_.end(), Looked{look_at_m_});
+  ++(unreachable ? looked->unreachable : looked->times);
 }
 
 Twist Explorer::drive_to(const Pose2& pose, const Eigen::Vector2d& target) const {
@@ -415,6 +415,8 @@ Twist Explorer::fail_and_back_off(double t_s, const Pose2& pose) {
 
 Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double roll_rad) {
   const Eigen::Vector2d p(pose.x_m, pose.y_m);
+  if (state_ != State::spin || spin_started_) driven_m_ += (p - driven_from_m_).norm();
+  driven_from_m_ = p;
   last_position_m_ = p;
   Twist twist;
   const bool tilted = std::abs(pitch_rad) > deg_to_rad(options_.max_pitch_deg) ||
@@ -433,7 +435,10 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
   } else if (state_ != State::done && new_tilt) {
     // Tilting where the map said flat: back off, and keep clear of the spot ahead.
     ++reflexes_;
-    const bool block = !tilt_source_near(p, options_.reflex_known_m);
+    const bool repeat = std::any_of(reflex_log_.begin(), reflex_log_.end(), [&](const Reflex& r) {
+      return (r.at_m - p).norm() <= options_.reflex_repeat_m;
+    });
+    const bool block = repeat || !tilt_source_near(p, options_.reflex_known_m);
     if (block) {
       bumped_m_.push_back(p +
                           0.5 * Eigen::Vector2d(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad)));
@@ -528,6 +533,7 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
     case State::hold:
       if (t_s >= until_s_) {
         failures_ = 0;
+        hangs_ = 0;
         if (!targets_.empty() && targets_.back().outcome == "running")
           targets_.back().outcome = lead_target_ ? "lead_looked_at" : "looked_at";
         if (lead_target_) {
@@ -557,8 +563,15 @@ Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double r
     still_pose_ = pose;
     still_since_s_ = t_s;
   } else if (t_s - still_since_s_ >= options_.no_motion_s) {
-    finish("robot_cannot_move");
-    return Twist{};
+    still_since_s_ = -1.0;
+    ++hangs_total_;
+    if (driven_m_ < options_.moved_m || ++hangs_ > options_.max_hangs) {
+      finish("robot_cannot_move");
+      return Twist{};
+    }
+    // Hung on something after driving: as a failed drive, then back off.
+    give_up_target("hung");
+    return fail_and_back_off(t_s, pose);
   }
   return twist;
 }
@@ -600,6 +613,7 @@ nlohmann::json Explorer::report() const {
           {"second_pass", second_pass_},
           {"tilt_reflexes", reflexes_},
           {"backoffs_held", backoffs_held_},
+          {"hangs", hangs_total_},
           {"reflexes", reflexes},
           {"targets", targets}};
 }

@@ -36,7 +36,11 @@ struct ExplorationOptions {
   double slack_s = 15.0;  // a leg not done in slack_s plus twice its length at speed is stuck
   double backoff_s = 2.0;
   double backoff_speed_mps = 0.1;
-  int max_attempts = 1;           // a frontier looked at this often and still open is given up
+  int max_attempts = 1;  // a frontier looked at this often and still open is given up
+  // A frontier whose path the rebuilt map closed on the way this often is given up: the
+  // margins at a doorway's walls flicker with the noise of their ends, and one map that closed
+  // the way gave the large arena's corridor up (seed 1) and ended the exploration there.
+  int max_unreachable = 3;
   double give_up_radius_m = 0.5;  // frontier cells this near a given-up one are left out
   // Boxed in where it stands (less than enclosed_area_m2 reachable), the robot plans from
   // every free cell within this as well.
@@ -54,15 +58,23 @@ struct ExplorationOptions {
   // started, and never more from where it went, the start is enclosed (m^2).
   double enclosed_area_m2 = 2.0;
   // Commanded to move this long with less than no_motion_m and 5 degrees of motion: the robot
-  // cannot move.
+  // cannot move. Once it has driven moved_m, it is hung on something (a wheel up a ramp's side,
+  // wedged at a ramp's foot): it gives the target up and backs off, up to max_hangs times with
+  // no frontier looked at between, before it ends so.
   double no_motion_s = 15.0;
   double no_motion_m = 0.05;
+  double moved_m = 1.0;
+  int max_hangs = 3;
   // The tilt reflex: pitched more than this (a wheel climbing a wall the map does not hold;
   // the arenas' ramps are at most 20 deg) or rolled more than max_roll_deg (one side over a
   // ramp's edge), the robot backs off and keeps clear of the spot ahead of it.
   double max_pitch_deg = 25.0;
   double max_roll_deg = 12.0;
   double reflex_block_m = 0.3;  // radius of the spot kept clear, centred half a metre ahead
+  // A tilt within this of an earlier one keeps the spot ahead clear wherever it is: the map's
+  // ramp or wall beside it did not keep the robot off (the small arena, seed 2 of a sweep:
+  // three tilts at the east ramp's top within 0.13 m of each other, then it tipped over).
+  double reflex_repeat_m = 0.3;
   // Unless an obstacle or an inclined ramp the map holds lies within this of the robot's
   // centre: then the robot clipped it (its corners reach 0.33 m; a ramp's side near its foot is
   // a step too low for a drop, 8 cm at a fifth of the way up), and blocking a spot beside it
@@ -92,8 +104,8 @@ struct ExplorationTarget {
   Eigen::Vector2d goal_m, look_at_m;
   double path_m = 0.0;
   size_t cluster_cells = 0;
-  // looked_at, frontier_gone, stuck, unreachable, running; for a second look at a victim
-  // (lead): lead_looked_at, lead_confirmed (reported on the way), or the same failures.
+  // looked_at, frontier_gone, stuck, unreachable, tilted, hung, running; for a second look at a
+  // victim (lead): lead_looked_at, lead_confirmed (reported on the way), or the same failures.
   std::string outcome;
   bool lead = false;
 };
@@ -166,7 +178,9 @@ class Explorer {
   Twist fail_and_back_off(double t_s, const Pose2& pose);
   // No obstacle cell of the map lies in the strip a back-off from `pose` sweeps.
   bool clear_behind(const Pose2& pose) const;
-  void count_attempt();  // one more look at (or failed drive to) the current frontier
+  // One more look at (or failed drive to) the current frontier, or one more time its path
+  // closed on the way.
+  void count_attempt(bool unreachable = false);
   bool target_still_open() const;
   Twist drive_to(const Pose2& pose, const Eigen::Vector2d& target) const;
   std::vector<size_t> source_cells(const Eigen::Vector2d& p) const;
@@ -190,7 +204,8 @@ class Explorer {
   std::vector<std::uint8_t> ignore_;       // frontier cells given up
   struct Looked {
     Eigen::Vector2d at_m;
-    int times;
+    int times = 0;        // looked at, or a drive there failed (stuck, tilted)
+    int unreachable = 0;  // its path closed on the way
   };
   std::vector<Looked> looked_;
   std::vector<Eigen::Vector2d> bumped_m_;  // spots the tilt reflex keeps clear
@@ -223,6 +238,9 @@ class Explorer {
   // The motion watchdog: where the robot was when it last moved, and how long since.
   Pose2 still_pose_;
   double still_since_s_ = -1.0;
+  double driven_m_ = 0.0;  // the path the pose has moved along so far
+  Eigen::Vector2d driven_from_m_ = Eigen::Vector2d::Zero();
+  int hangs_ = 0, hangs_total_ = 0;  // watchdog firings: since the last frontier looked at, all
   int escapes_ = 0, failures_ = 0, visited_ = 0, selected_ = 0, given_up_ = 0, refreshes_ = 0,
       replans_ = 0;
   double reachable_area_m2_ = 0.0;  // free floor reachable from the robot at the last plan

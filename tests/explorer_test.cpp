@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -90,6 +91,7 @@ struct FakeWorld {
   std::vector<CellKind> truth, known;
   Pose2 pose{0.6, 0.6, 1.57};
   bool can_move = true;
+  double held_from_s = -1.0, held_until_s = -1.0;  // held still (hung on something) then
   std::vector<Eigen::Vector3d> track;
 
   explicit FakeWorld(bool enclosed = false) {
@@ -145,7 +147,7 @@ struct FakeWorld {
       if (tick % 10 == 0) look();
       track.emplace_back(pose.x_m, pose.y_m, 0.0);
       const Twist u = explorer.update(pose, t);
-      if (!can_move) continue;
+      if (!can_move || (t >= held_from_s && t < held_until_s)) continue;
       pose.yaw_rad = wrap_angle_rad(pose.yaw_rad + u.omega_radps * dt);
       pose.x_m += u.v_mps * std::cos(pose.yaw_rad) * dt;
       pose.y_m += u.v_mps * std::sin(pose.yaw_rad) * dt;
@@ -262,6 +264,53 @@ TEST(Explorer, BoxedInByTheMarginsItPlansWithTheBodysOwn) {
   EXPECT_GT(coverage, boxed_coverage + 0.5);
 }
 
+TEST(Explorer, AWayClosedInTheMapOnTheDriveIsTriedAgain) {
+  // The room is known but for a pocket at its east end (x > 5.5 m, y 1.7-2.3 m), reached only
+  // through the gap past the wall stub (x 3, y 2.4-3.9). The gap is closed in the first two maps
+  // rebuilt on the drive to each frontier cell aimed at (the margins at a doorway's walls' ends
+  // flicker with their noise): given up at the first, the pocket is never seen.
+  const auto explore = [](int max_unreachable) {
+    FakeWorld world;
+    const auto pocket = [](int x, int y) { return x >= 55 && y >= 17 && y < 23; };
+    for (int y = 0; y < 40; ++y) {
+      for (int x = 0; x < 60; ++x) {
+        if (!pocket(x, y))
+          world.known[size_t(y) * 60 + size_t(x)] = world.truth[size_t(y) * 60 + size_t(x)];
+      }
+    }
+    ExplorationOptions options;
+    options.max_unreachable = max_unreachable;
+    const Explorer* explorer = nullptr;
+    std::map<std::pair<int, int>, int> closed;  // per cell aimed at, the maps closed on the way
+    Explorer e(ControllerParams{}, options, [&](bool) {
+      TraversabilityMap map = world.map();
+      const nlohmann::json targets = explorer->report()["targets"];
+      if (targets.empty() || targets.back()["outcome"] != "running") return map;
+      const nlohmann::json& at = targets.back()["look_at_m"];
+      int& n = closed[{int(at[0].get<double>() * 10), int(at[1].get<double>() * 10)}];
+      if (world.pose.x_m < 2.9 && n++ < 2) {
+        for (double y = 2.45; y < 3.9; y += 0.1) map.mark_obstacle({3.05, y}, 0.01);
+      }
+      return map;
+    });
+    explorer = &e;
+    world.run(e, 900.0);
+    EXPECT_TRUE(e.done());
+    EXPECT_EQ(e.end_reason(), "explored") << e.report().dump(2);
+    int unseen = 0;
+    for (int y = 0; y < 40; ++y) {
+      for (int x = 0; x < 59; ++x) {
+        unseen += pocket(x, y) && world.known[size_t(y) * 60 + size_t(x)] == CellKind::unknown;
+      }
+    }
+    return std::make_pair(e.report(), unseen);
+  };
+  const auto [once, once_unseen] = explore(1);
+  EXPECT_GT(once_unseen, 12) << once.dump(2);  // of the pocket's 24 cells (the border's aside)
+  const auto [again, unseen] = explore(ExplorationOptions{}.max_unreachable);
+  EXPECT_EQ(unseen, 0) << again.dump(2);
+}
+
 TEST(Explorer, ATiltHeldForManyTicksIsOneReflex) {
   FakeWorld world;
   Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return world.map(); });
@@ -320,6 +369,30 @@ TEST(Explorer, GlimpsedVictimsAreEachLookedAtOnceFromWhereTheRobotSeesThem) {
   }
   // Each once: a lead never confirmed is not driven to again.
   EXPECT_EQ(looks, std::vector<int>({1, 1}));
+}
+
+TEST(Explorer, HungAfterDrivingItBacksOffAndGoesOn) {
+  // Held still for 40 s after 45 s of exploring (a wheel spinning on a ramp's side): it gives
+  // the target up and backs off, and explores the room; held for good, it ends
+  // robot_cannot_move after max_hangs + 1 watchdog firings.
+  const ExplorationOptions defaults;
+  FakeWorld world;
+  world.held_from_s = 45.0;
+  world.held_until_s = 85.0;
+  Explorer explorer(ControllerParams{}, defaults, [&](bool) { return world.map(); });
+  world.run(explorer, 900.0);
+  EXPECT_EQ(explorer.end_reason(), "explored") << explorer.report().dump(2);
+  EXPECT_GE(explorer.report()["hangs"].get<int>(), 2);
+  EXPECT_GE(world.coverage(), 0.95);
+
+  FakeWorld held;
+  held.held_from_s = 45.0;
+  held.held_until_s = 1e9;
+  Explorer stopped(ControllerParams{}, defaults, [&](bool) { return held.map(); });
+  const double t = held.run(stopped, 900.0);
+  EXPECT_EQ(stopped.end_reason(), "robot_cannot_move") << stopped.report().dump(2);
+  EXPECT_EQ(stopped.report()["hangs"], defaults.max_hangs + 1);
+  EXPECT_LE(t, 45.0 + (defaults.max_hangs + 1) * (defaults.no_motion_s + defaults.backoff_s + 1.0));
 }
 
 TEST(Explorer, ARobotThatCannotMoveEndsWithThatReason) {
