@@ -6,16 +6,20 @@ set -u
 rescue=$1
 source "$(dirname "${BASH_SOURCE[0]}")/script_helpers.sh"
 
+# The large arena's route (about 5 minutes here): the small one's finished before a signal
+# at 12 s on an idle machine.
+arena="$(dirname "${BASH_SOURCE[0]}")/../assets/arenas/large_52x15.yaml"
+
 run_and_signal() {  # signal name, expected exit status, seconds before the signal
   local sig=$1 expected=$2 after=$3 out="$work/$1"
-  "$rescue" mission --out "$out" >"$work/$sig.stdout" 2>"$work/$sig.stderr" &
+  "$rescue" mission --arena "$arena" --out "$out" >"$work/$sig.stdout" 2>"$work/$sig.stderr" &
   local pid=$!
   sleep "$after"
   kill -s "$sig" "$pid"
   wait "$pid"
   local status=$?
   [[ $status -eq $expected ]] || fail "$sig: exit $status, expected $expected ($(tail -3 "$work/$sig.stderr"))"
-  local report="$out/small_6x4/report.json"
+  local report="$out/large_52x15/report.json"
   if [[ ! -f "$report" ]]; then
     fail "$sig: no report.json"
     return
@@ -28,11 +32,11 @@ run_and_signal() {  # signal name, expected exit status, seconds before the sign
   leftovers=$(find "$out" -name '*.tmp' -o -name '*.part*')
   [[ -z $leftovers ]] || fail "$sig: temporary files left: $leftovers"
   for f in metric_map.grid metric_map.bt metric_map_occupied.ply report.json; do
-    [[ -s "$out/small_6x4/$f" ]] || fail "$sig: $f missing or empty"
+    [[ -s "$out/large_52x15/$f" ]] || fail "$sig: $f missing or empty"
   done
-  "$rescue" grid-info "$out/small_6x4/metric_map.grid" >/dev/null 2>&1 ||
+  "$rescue" grid-info "$out/large_52x15/metric_map.grid" >/dev/null 2>&1 ||
     fail "$sig: metric_map.grid does not load"
-  [[ ! -d "$out/small_6x4/pictures" ]] || fail "$sig: pictures drawn after the interrupt"
+  [[ ! -d "$out/large_52x15/pictures" ]] || fail "$sig: pictures drawn after the interrupt"
 }
 
 run_and_signal INT 130 12
