@@ -212,9 +212,10 @@ TEST(Explorer, AStartCutOffOnlyAfterTheDriveIsNoEnclosedStart) {
 }
 
 // A room the robot knows but for a corner far off (the explorer is on its way there), with an
-// inclined ramp 1 m square at x 4-5, y 2.5-3.5; the robot tilts at `at` facing +x. Returns
-// whether the reflex kept the spot ahead clear.
-bool reflex_blocks_spot(const Eigen::Vector2d& at) {
+// inclined ramp 1 m square at x 4-5, y 2.5-3.5; the robot tilts at each of `tilts` in turn
+// facing +x, level for 3 s between (its back-off ends). Returns whether each reflex kept the
+// spot ahead clear.
+std::vector<bool> reflexes_block_spots(const std::vector<Eigen::Vector2d>& tilts) {
   FakeWorld world;
   for (int y = 0; y < 40; ++y) {
     for (int x = 0; x < 60; ++x) {
@@ -226,10 +227,23 @@ bool reflex_blocks_spot(const Eigen::Vector2d& at) {
   Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return world.map(); });
   world.run(explorer, 20.0);
   EXPECT_FALSE(explorer.done()) << explorer.report().dump(2);
-  explorer.update(Pose2{at.x(), at.y(), 0.0}, 20.0, deg_to_rad(26.0), 0.0);
+  const double dt = 1.0 / 30.0;
+  double t = 20.0;
+  for (const Eigen::Vector2d& at : tilts) {
+    explorer.update(Pose2{at.x(), at.y(), 0.0}, t, deg_to_rad(26.0), 0.0);
+    for (const double end = t + 3.0; t < end; t += dt)
+      explorer.update(Pose2{at.x(), at.y(), 0.0}, t);
+  }
   const nlohmann::json reflexes = explorer.report()["reflexes"];
-  EXPECT_EQ(reflexes.size(), 1u);
-  return !reflexes.empty() && reflexes[0]["spot_blocked"].get<bool>();
+  EXPECT_EQ(reflexes.size(), tilts.size()) << explorer.report().dump(2);
+  std::vector<bool> blocked;
+  for (const nlohmann::json& r : reflexes) blocked.push_back(r["spot_blocked"].get<bool>());
+  return blocked;
+}
+
+bool reflex_blocks_spot(const Eigen::Vector2d& at) {
+  const std::vector<bool> blocked = reflexes_block_spots({at});
+  return !blocked.empty() && blocked[0];
 }
 
 TEST(Explorer, TheTiltReflexBlocksNoSpotBesideARampOrWallTheMapHolds) {
@@ -240,6 +254,13 @@ TEST(Explorer, TheTiltReflexBlocksNoSpotBesideARampOrWallTheMapHolds) {
   EXPECT_FALSE(reflex_blocks_spot({3.65, 3.0}));
   EXPECT_FALSE(reflex_blocks_spot({4.5, 2.15}));
   EXPECT_FALSE(reflex_blocks_spot({2.8, 1.0}));
+}
+
+TEST(Explorer, ATiltRepeatedBesideARampBlocksItsSpot) {
+  // 0.35 m from the ramp's side a first tilt blocks nothing; a second within 0.3 m of it does
+  // (what the map holds did not keep the robot off); one 0.5 m away is a first again.
+  EXPECT_EQ(reflexes_block_spots({{3.65, 3.0}, {3.7, 3.1}}), (std::vector<bool>{false, true}));
+  EXPECT_EQ(reflexes_block_spots({{3.65, 3.0}, {3.65, 3.5}}), (std::vector<bool>{false, false}));
 }
 
 TEST(Explorer, BoxedInByTheMarginsItPlansWithTheBodysOwn) {
