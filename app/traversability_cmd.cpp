@@ -90,14 +90,16 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
       "inclined ramp, flat ramp); upper-case F R P and #: blocked by the margins (# an "
       "obstacle); '.': unknown\n",
       from.x(), from.y());
-  // Column labels: the tens and units of the cell's x in tenths of a metre.
+  // Column labels: over the cell at each whole metre its last digit ('-' for a negative one),
+  // and under them the cell's tenths above that metre (x = -0.1 m: 9 above the -1 m mark).
   for (int row = 0; row < 2; ++row) {
     std::printf("%7s", row == 0 ? "x" : "");
     for (int x = c0.x(); x <= c1.x(); ++x) {
       const int tenths =
           int(std::lround(map.centre_of(Eigen::Vector2i(x, c0.y())).x() * 10.0 - 0.5));
-      std::printf("%c", row == 0 ? (tenths % 10 == 0 ? char('0' + (tenths / 10) % 10) : ' ')
-                                 : char('0' + ((tenths % 10) + 10) % 10));
+      const int metre = int(std::floor(tenths / 10.0)), units = tenths - 10 * metre;
+      const char mark = metre < 0 ? '-' : char('0' + metre % 10);
+      std::printf("%c", row == 0 ? (units == 0 ? mark : ' ') : char('0' + units));
     }
     std::printf("\n");
   }

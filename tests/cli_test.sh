@@ -45,6 +45,20 @@ grep -q -- "--explore: exploration plans on the metric and semantic maps" "$work
   fail "exploration error: $(cat "$work/stderr")"
 [[ ! -e "$work/out" ]] || fail "a refused exploration wrote output"
 
+# An exploration stopped by --max-time still draws the explorer's map: a PNG as wide against
+# its height as the 6 x 4 m arena.
+expect_exit 3 "an exploration stopped by --max-time" "$rescue" mission --explore --max-time 20 \
+  --out "$work/explore"
+[[ $(field "$work/explore/small_6x4/report.json" "['stop_reason']") == timed_out ]] ||
+  fail "exploration stop: $(field "$work/explore/small_6x4/report.json" "['stop_reason']")"
+python3 - "$work/explore/small_6x4/exploration_map.png" <<'PY' || fail "exploration_map.png"
+import struct, sys
+head = open(sys.argv[1], "rb").read(24)
+assert head[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+w, h = struct.unpack(">II", head[16:24])
+assert h > 0 and abs(w / h - 1.5) < 0.1, (w, h)
+PY
+
 expect_exit 2 "a missing segmentation weights file" "$rescue" mission --seg-model "$work/none.pt" --out "$work/out"
 grep -q "none.pt: no such weights file" "$work/stderr" || fail "weights error: $(cat "$work/stderr")"
 [[ ! -e "$work/out" ]] || fail "a mission without its weights wrote output"
