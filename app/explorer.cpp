@@ -415,9 +415,8 @@ Twist Explorer::fail_and_back_off(double t_s, const Pose2& pose) {
 
 Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double roll_rad) {
   const Eigen::Vector2d p(pose.x_m, pose.y_m);
-  // The path moved along (from the first update's pose, not the zero driven_from_m_ starts at).
-  if (state_ != State::spin || spin_started_) driven_m_ += (p - driven_from_m_).norm();
-  driven_from_m_ = p;
+  // The path moved along since the last update (none at the first: last_position_m_ starts at 0).
+  if (state_ != State::spin || spin_started_) driven_m_ += (p - last_position_m_).norm();
   last_position_m_ = p;
   Twist twist;
   const bool tilted = std::abs(pitch_rad) > deg_to_rad(options_.max_pitch_deg) ||

@@ -238,8 +238,7 @@ class Explorer {
   // The motion watchdog: where the robot was when it last moved, and how long since.
   Pose2 still_pose_;
   double still_since_s_ = -1.0;
-  double driven_m_ = 0.0;  // the path the pose has moved along so far
-  Eigen::Vector2d driven_from_m_ = Eigen::Vector2d::Zero();
+  double driven_m_ = 0.0;            // the path the pose has moved along so far
   int hangs_ = 0, hangs_total_ = 0;  // watchdog firings: since the last frontier looked at, all
   int escapes_ = 0, failures_ = 0, visited_ = 0, selected_ = 0, given_up_ = 0, refreshes_ = 0,
       replans_ = 0;

@@ -19,7 +19,8 @@ run_and_signal() {  # signal name, expected exit status, seconds before the sign
   wait "$pid"
   local status=$?
   [[ $status -eq $expected ]] || fail "$sig: exit $status, expected $expected ($(tail -3 "$work/$sig.stderr"))"
-  local report="$out/large_52x15/report.json"
+  local dir="$out/large_52x15"
+  local report="$dir/report.json"
   if [[ ! -f "$report" ]]; then
     fail "$sig: no report.json"
     return
@@ -32,11 +33,11 @@ run_and_signal() {  # signal name, expected exit status, seconds before the sign
   leftovers=$(find "$out" -name '*.tmp' -o -name '*.part*')
   [[ -z $leftovers ]] || fail "$sig: temporary files left: $leftovers"
   for f in metric_map.grid metric_map.bt metric_map_occupied.ply report.json; do
-    [[ -s "$out/large_52x15/$f" ]] || fail "$sig: $f missing or empty"
+    [[ -s "$dir/$f" ]] || fail "$sig: $f missing or empty"
   done
-  "$rescue" grid-info "$out/large_52x15/metric_map.grid" >/dev/null 2>&1 ||
+  "$rescue" grid-info "$dir/metric_map.grid" >/dev/null 2>&1 ||
     fail "$sig: metric_map.grid does not load"
-  [[ ! -d "$out/large_52x15/pictures" ]] || fail "$sig: pictures drawn after the interrupt"
+  [[ ! -d "$dir/pictures" ]] || fail "$sig: pictures drawn after the interrupt"
 }
 
 run_and_signal INT 130 12
