@@ -135,6 +135,9 @@ int main(int argc, char** argv) {
   mission_cmd->add_flag("--height-anchor", mission.height_anchor,
                         "Correct the odometry's height against the ground seen before "
                         "(HeightAnchor)");
+  mission_cmd->add_flag("--wall-match", mission.wall_match,
+                        "Correct the odometry's x, y and heading against the walls seen before "
+                        "(WallMatcher)");
   mission_cmd->add_option("--resolution", mission.map.resolution_m, "Metric map voxel size (m)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -379,31 +380,73 @@ MissionResult run_mission(const MissionOptions& options) {
     size_t frames = 0, corrections = 0;
     double corrected_m = 0.0, largest_offset_m = 0.0;
   } anchor_stats;
-  if (mapper && options.height_anchor && !options.map_by_ground_truth) {
+  const auto localizes = [&](bool on) { return on && mapper && !options.map_by_ground_truth; };
+  if (localizes(options.height_anchor)) {
     const CellSpec cells = cells_of(mapper->grid().spec());
     HeightAnchorParams params = options.anchor;
     params.resolution_m = cells.resolution_m;
     anchor.emplace(cells.origin_m, cells.dims, params);
   }
-  std::vector<Eigen::Vector3f> anchor_points;
-  const auto anchor_height = [&](const CameraFrame& frame) {
-    constexpr int kStride = 8;          // 80 x 60 of the 640 x 480 pixels
-    constexpr float kMaxDepthM = 2.5f;  // depth noise 1 cm there (robot file)
+  // The odometry's x, y and heading against the walls seen before (WallMatcher), on the same
+  // frames, before the height (the anchor's cells are found by x, y).
+  std::optional<WallMatcher> walls;
+  struct WallStats {
+    size_t frames = 0, corrections = 0;
+    double corrected_m = 0.0, corrected_deg = 0.0, largest_m = 0.0, largest_deg = 0.0;
+  } wall_stats;
+  if (localizes(options.wall_match)) {
+    const CellSpec cells = cells_of(mapper->grid().spec());
+    walls.emplace(cells.origin_m, cells.resolution_m * cells.dims.cast<double>(), options.walls);
+  }
+  // A mapped frame's depth points up to max_depth_m, every 8th pixel each way (80 x 60 of the
+  // 640 x 480), in the world frame as the odometry (with IMU attitude) puts them.
+  std::vector<Eigen::Vector3f> frame_points;
+  const auto odometry_points = [&](const CameraFrame& frame, float max_depth_m) {
+    constexpr int kStride = 8;
+    frame_points.clear();
     const CameraIntrinsics& k = sim.camera().intrinsics();
     if (frame.depth.pixels.size() != size_t(k.width) * size_t(k.height)) return;
     const Transform T = sim.odometry().T_world_body() * sim.camera().T_body_camera();
     const Eigen::Matrix3f R = T.linear().cast<float>();
     const Eigen::Vector3f t = T.translation().cast<float>();
-    anchor_points.clear();
     for (int v = kStride / 2; v < k.height; v += kStride) {
       for (int u = kStride / 2; u < k.width; u += kStride) {
         const float z = frame.depth.pixels[size_t(v) * size_t(k.width) + size_t(u)];
-        if (!(z > 0.0f) || z > kMaxDepthM) continue;
+        if (!(z > 0.0f) || z > max_depth_m) continue;
         const Eigen::Vector3f ray(float((u + 0.5 - k.cx) / k.fx), float((v + 0.5 - k.cy) / k.fy),
                                   1.0f);
-        anchor_points.push_back(R * (ray * z) + t);
+        frame_points.push_back(R * (ray * z) + t);
       }
     }
+  };
+  std::vector<Eigen::Vector2f> wall_points;
+  const auto match_walls = [&](const CameraFrame& frame) {
+    odometry_points(frame, std::numeric_limits<float>::infinity());
+    walls->wall_points(frame_points, wall_points);
+    ++wall_stats.frames;
+    const Pose2 odom = sim.odometry().pose();
+    const Eigen::Vector2d pivot(odom.x_m, odom.y_m);
+    const WallMatch c = walls->match(wall_points, pivot);
+    if (c.accepted) {
+      const double g = options.wall_match_gain;
+      sim.odometry().correct_pose(g * c.dx_m, g * c.dy_m, g * c.dyaw_rad);
+      ++wall_stats.corrections;
+      wall_stats.corrected_m += g * std::hypot(c.dx_m, c.dy_m);
+      wall_stats.corrected_deg += g * rad_to_deg(std::abs(c.dyaw_rad));
+      wall_stats.largest_m = std::max(wall_stats.largest_m, std::hypot(c.dx_m, c.dy_m));
+      wall_stats.largest_deg = std::max(wall_stats.largest_deg, rad_to_deg(std::abs(c.dyaw_rad)));
+    }
+    // The frame's walls join the map where the match puts them: when they agree with the
+    // walls known, or saw too few of them to say (new walls).
+    if (walls->joins(c)) {
+      WallMatcher::move(c, pivot, wall_points);
+      walls->add(wall_points);
+    }
+  };
+  const auto anchor_height = [&](const CameraFrame& frame) {
+    constexpr float kMaxDepthM = 2.5f;  // depth noise 1 cm there (robot file)
+    odometry_points(frame, kMaxDepthM);
+    std::vector<Eigen::Vector3f>& anchor_points = frame_points;
     ++anchor_stats.frames;
     // The IMU's attitude (exact here, as the odometry reads it).
     const double level = deg_to_rad(options.anchor_level_deg);
@@ -440,6 +483,10 @@ MissionResult run_mission(const MissionOptions& options) {
                                   {"nodes", b.topology.nodes.size()},
                                   {"edges", b.topology.edges.size()},
                                   {"nodes_by_class", nodes_by_class(b.topology)}});
+    }
+    if (walls && map_due(frame.index)) {
+      const ModuleTiming::Scope timed(timing, "wall_match");
+      match_walls(frame);
     }
     if (anchor && map_due(frame.index)) {
       const ModuleTiming::Scope timed(timing, "height_anchor");
@@ -564,7 +611,15 @@ MissionResult run_mission(const MissionOptions& options) {
                                                 {"corrected_m", anchor_stats.corrected_m},
                                                 {"largest_offset_m", anchor_stats.largest_offset_m},
                                                 {"anchors", anchor->anchors()}}
-                               : nlohmann::json(nullptr)}};
+                               : nlohmann::json(nullptr)},
+      {"wall_match", walls ? nlohmann::json{{"frames", wall_stats.frames},
+                                            {"corrections", wall_stats.corrections},
+                                            {"corrected_m", wall_stats.corrected_m},
+                                            {"corrected_deg", wall_stats.corrected_deg},
+                                            {"largest_m", wall_stats.largest_m},
+                                            {"largest_deg", wall_stats.largest_deg},
+                                            {"wall_cells", walls->walls()}}
+                           : nlohmann::json(nullptr)}};
   // Why the mapping drive ended, in the report's words.
   std::string mapping_stop(stop_reason_name(result.stop_reason));
   if (explore) {

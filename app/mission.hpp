@@ -17,6 +17,7 @@
 #include "app/topology_mapper.hpp"
 #include "app/victim_mapper.hpp"
 #include "mapping/height_anchor.hpp"
+#include "mapping/wall_match.hpp"
 
 namespace rescue {
 
@@ -38,12 +39,19 @@ struct MissionOptions {
   bool write_files = true;
   bool metric_map = true;            // build, score and export the occupancy grid
   bool map_by_ground_truth = false;  // map from the true camera pose instead of odometry
-  // The odometry's height corrected against the ground seen before (HeightAnchor), on the
-  // frames inserted into the metric map while the robot stands level. Off by default: it
-  // cuts the height error (small arena, seeds 1-6 explored: 0.09 m mean at the end, 0.03 m
-  // with it; 0.24 m and 0.03 m with --fitted-ramp-slopes) but moves no exploration target, and
-  // the small route mission's navigation (seed 1) then drives a path 1.87x the shortest (1.05
-  // without; README "Exploration").
+  // Localization while mapping, on the frames inserted into the metric map: the odometry's
+  // x, y and heading corrected against the walls seen before (WallMatcher), its height against
+  // the ground seen before while the robot stands level (HeightAnchor). Both off by default.
+  // Measured on the small arena's exploration, seeds 1-12 (README "Exploration"): with both,
+  // all 12 end explored with >= 95 % of the floor and reach the goal, 10 meet both targets
+  // (without: 6 explored, 5 reach the goal, 8 meet both); but the large arena's exploration
+  // (seed 1) then ends boxed in room S1 at 0.12 (0.36 without) and the generated one's at 0.73
+  // (0.81): wrong wall matches there put the odometry 0.5-0.9 m off. The height anchor alone
+  // cut the height error but moved no target, and with it the small route mission (seed 1)
+  // navigated a path 1.87x the shortest (1.05 without; 1.09 both since the detours).
+  bool wall_match = false;
+  WallMatchParams walls;
+  double wall_match_gain = 0.5;  // share of the matched correction applied per frame
   bool height_anchor = false;
   HeightAnchorParams anchor;
   double anchor_gain = 0.2;       // share of the measured offset corrected per frame

@@ -26,6 +26,13 @@ class WheelOdometry {
   double z_m() const { return z_m_; }
   // Moves the height by dz_m (a correction from outside the wheels: HeightAnchor).
   void correct_height(double dz_m) { z_m_ += dz_m; }
+  // Moves the position by (dx_m, dy_m) and turns the heading by dyaw_rad (world frame; a
+  // correction from outside the wheels: WallMatcher).
+  void correct_pose(double dx_m, double dy_m, double dyaw_rad) {
+    pose_.x_m += dx_m;
+    pose_.y_m += dy_m;
+    pose_.yaw_rad = wrap_angle_rad(pose_.yaw_rad + dyaw_rad);
+  }
   // The odometry's 3D chassis pose: its x, y, yaw and height with the IMU's roll and pitch.
   Transform T_world_body() const;
   double distance_m() const { return distance_m_; }

@@ -26,6 +26,7 @@ set(RESCUE_TESTS
   detection_test
   victim_locator_test
   height_anchor_test
+  wall_match_test
 )
 # Under the sanitizers everything runs about 6x slower, and each rescue command pays ASan's and
 # libtorch's start-up: the ceilings are raised there (they catch hangs, not slowness).

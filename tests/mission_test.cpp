@@ -1,7 +1,11 @@
 // Scenario tests: the real mission code through the real loop on the shipped small arena.
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -84,6 +88,41 @@ TEST(Mission, TheReportTimesEveryModuleAndRendersOnlyWhatIsRead) {
   EXPECT_EQ(r["metric_map"]["frames"].get<int>(), 200);
   EXPECT_DOUBLE_EQ(r["rates_hz"]["metric_map"].get<double>(), 10.0);
   EXPECT_DOUBLE_EQ(r["rates_hz"]["victim_detector"].get<double>(), 5.0);
+}
+
+TEST(Mission, TheWallsSeenBeforeHoldAGyroThatDrifts) {
+  // A gyro biased by 0.001 rad/s: the odometry's heading drifts 0.06 deg a second, and every
+  // wall seen later is mapped turned by that much more.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "rescue_wall_match";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ifstream in(test::asset("robots/p3at.yaml"));
+  std::stringstream robot;
+  robot << in.rdbuf();
+  std::string text = robot.str();
+  const std::string bias = "gyro_bias: 0.0 ";
+  ASSERT_NE(text.find(bias), std::string::npos);
+  text.replace(text.find(bias), bias.size(), "gyro_bias: 0.001 ");
+  std::ofstream(dir / "p3at_biased.yaml") << text;
+  MissionOptions options = small_mission();
+  options.robot_path = dir / "p3at_biased.yaml";
+  options.navigate = false;
+  options.victim_search = false;
+  options.steer_by_ground_truth = true;  // the same drive with or without the matcher
+  const MissionResult plain = run_mission(options);
+  options.wall_match = true;
+  const MissionResult matched = run_mission(options);
+  std::filesystem::remove_all(dir);
+  const nlohmann::json& a = plain.report["mapping_odometry"];
+  const nlohmann::json& b = matched.report["mapping_odometry"];
+  // Measured: 0.46 m and 4.2 deg off at the route's end without the matcher, 0.22 m and
+  // 2.5 deg with it (the walls first seen on the way carry the drift of their time).
+  EXPECT_LT(b["yaw_error_deg"].get<double>(), 0.75 * a["yaw_error_deg"].get<double>())
+      << a.dump(2) << b.dump(2);
+  EXPECT_LT(b["position_error_m"].get<double>(), 0.75 * a["position_error_m"].get<double>())
+      << a.dump(2) << b.dump(2);
+  EXPECT_GT(b["wall_match"]["corrections"].get<int>(), 5) << b.dump(2);
+  EXPECT_TRUE(a["wall_match"].is_null());
 }
 
 TEST(Mission, ReportIsWrittenAtomicallyIntoTheArenaFolder) {

@@ -1,0 +1,185 @@
+#include "mapping/wall_match.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "engine/pose.hpp"
+
+namespace rescue {
+namespace {
+
+constexpr float kNearWall = 0.3f;  // likelihood of a point about 1.5 sigma from a wall
+
+}  // namespace
+
+WallMatcher::WallMatcher(const Eigen::Vector2d& origin_m, const Eigen::Vector2d& size_m,
+                         const WallMatchParams& params)
+    : params_(params), origin_m_(origin_m) {
+  if (!(params.resolution_m > 0.0) || !(size_m.x() > 0.0) || !(size_m.y() > 0.0) ||
+      params.settle_points < 1 || params.settle_points > 255 || !(params.sigma_m > 0.0) ||
+      !(params.step_m > 0.0) || !(params.step_deg > 0.0) || params.max_points < 1) {
+    throw std::invalid_argument(
+        "WallMatcher: positive size, resolution, sigma and steps, 1 <= settle_points <= 255 "
+        "expected");
+  }
+  dims_ = Eigen::Vector2i(int(std::ceil(size_m.x() / params.resolution_m)),
+                          int(std::ceil(size_m.y() / params.resolution_m)));
+  counts_.assign(size_t(dims_.x()) * size_t(dims_.y()), 0);
+  likelihood_.assign(counts_.size(), 0.0f);
+}
+
+void WallMatcher::wall_points(const std::vector<Eigen::Vector3f>& points_world_m,
+                              std::vector<Eigen::Vector2f>& out) const {
+  out.clear();
+  for (const Eigen::Vector3f& p : points_world_m) {
+    if (p.z() >= params_.min_height_m && p.z() <= params_.max_height_m) out.push_back(p.head<2>());
+  }
+}
+
+float WallMatcher::likelihood(float x_m, float y_m) const {
+  // Bilinear between the cells' centres: a smooth field, so that shifts finer than a cell
+  // still score apart.
+  const float fx = (x_m - float(origin_m_.x())) / float(params_.resolution_m) - 0.5f;
+  const float fy = (y_m - float(origin_m_.y())) / float(params_.resolution_m) - 0.5f;
+  const float x0f = std::floor(fx), y0f = std::floor(fy);
+  if (!(x0f >= 0.0f && y0f >= 0.0f && x0f < float(dims_.x() - 1) && y0f < float(dims_.y() - 1))) {
+    return 0.0f;
+  }
+  const size_t x0 = size_t(x0f), y0 = size_t(y0f), w = size_t(dims_.x());
+  const float ax = fx - x0f, ay = fy - y0f;
+  const float* row0 = &likelihood_[y0 * w + x0];
+  const float* row1 = row0 + w;
+  return (1.0f - ay) * ((1.0f - ax) * row0[0] + ax * row0[1]) +
+         ay * ((1.0f - ax) * row1[0] + ax * row1[1]);
+}
+
+double WallMatcher::mean_likelihood(const std::vector<Eigen::Vector2f>& points_m,
+                                    const Eigen::Vector2d& pivot_m, double yaw_rad,
+                                    const Eigen::Vector2d& t_m) const {
+  const float c = float(std::cos(yaw_rad)), s = float(std::sin(yaw_rad));
+  const float px = float(pivot_m.x()), py = float(pivot_m.y());
+  const float tx = float(t_m.x()), ty = float(t_m.y());
+  double sum = 0.0;
+  for (const Eigen::Vector2f& p : points_m) {
+    const float dx = p.x() - px, dy = p.y() - py;
+    sum += likelihood(c * dx - s * dy + px + tx, s * dx + c * dy + py + ty);
+  }
+  return points_m.empty() ? 0.0 : sum / double(points_m.size());
+}
+
+WallMatch WallMatcher::match(const std::vector<Eigen::Vector2f>& all_points_m,
+                             const Eigen::Vector2d& pivot_m) const {
+  WallMatch out;
+  if (all_points_m.empty() || walls_ == 0) return out;
+  // Evenly thinned, in the order seen (a frame's rows, so every part of the view keeps some).
+  const size_t keep = std::min(all_points_m.size(), size_t(params_.max_points));
+  thinned_.resize(keep);
+  for (size_t i = 0; i < keep; ++i) thinned_[i] = all_points_m[i * all_points_m.size() / keep];
+  const std::vector<Eigen::Vector2f>& points_m = thinned_;
+  const double search_rad = deg_to_rad(params_.search_deg);
+  const double step_rad = deg_to_rad(params_.step_deg);
+  const auto prior = [&](double yaw_rad, const Eigen::Vector2d& t_m) {
+    const double share_t = t_m.norm() / std::max(params_.search_m, 1e-9);
+    const double share_yaw = yaw_rad / std::max(search_rad, 1e-9);
+    return params_.prior_weight * (share_t * share_t + share_yaw * share_yaw);
+  };
+  struct Candidate {
+    double yaw_rad = 0.0;
+    Eigen::Vector2d t_m = Eigen::Vector2d::Zero();
+    double score = 0.0;
+  };
+  const double before = mean_likelihood(points_m, pivot_m, 0.0, Eigen::Vector2d::Zero());
+  Candidate best{0.0, Eigen::Vector2d::Zero(), before};
+  const auto consider = [&](double yaw_rad, const Eigen::Vector2d& t_m) {
+    const double score = mean_likelihood(points_m, pivot_m, yaw_rad, t_m) - prior(yaw_rad, t_m);
+    if (score > best.score) best = {yaw_rad, t_m, score};
+  };
+  const int n_t = int(std::floor(params_.search_m / params_.step_m + 1e-9));
+  const int n_yaw = int(std::floor(search_rad / step_rad + 1e-9));
+  for (int k = -n_yaw; k <= n_yaw; ++k) {
+    for (int j = -n_t; j <= n_t; ++j) {
+      for (int i = -n_t; i <= n_t; ++i) {
+        consider(k * step_rad, Eigen::Vector2d(i * params_.step_m, j * params_.step_m));
+      }
+    }
+  }
+  // Three times more at half the step around the best so far (to 6 mm and 0.125 deg).
+  double step_t = params_.step_m, step_yaw = step_rad;
+  for (int round = 0; round < 3; ++round) {
+    step_t *= 0.5, step_yaw *= 0.5;
+    const Candidate centre = best;
+    for (int k = -1; k <= 1; ++k) {
+      for (int j = -1; j <= 1; ++j) {
+        for (int i = -1; i <= 1; ++i) {
+          if (i == 0 && j == 0 && k == 0) continue;
+          consider(centre.yaw_rad + k * step_yaw,
+                   centre.t_m + Eigen::Vector2d(i * step_t, j * step_t));
+        }
+      }
+    }
+  }
+  // The points near walls at the best correction, in proportion to all the frame's.
+  const float c = float(std::cos(best.yaw_rad)), s = float(std::sin(best.yaw_rad));
+  int near = 0;
+  for (const Eigen::Vector2f& p : points_m) {
+    const float dx = p.x() - float(pivot_m.x()), dy = p.y() - float(pivot_m.y());
+    near += likelihood(c * dx - s * dy + float(pivot_m.x() + best.t_m.x()),
+                       s * dx + c * dy + float(pivot_m.y() + best.t_m.y())) >= kNearWall;
+  }
+  out.matches = int(std::lround(double(near) * double(all_points_m.size()) / double(keep)));
+  out.score_before = before;
+  out.score_after = mean_likelihood(points_m, pivot_m, best.yaw_rad, best.t_m);
+  out.accepted = out.matches >= params_.min_matches && best.score - before >= params_.min_gain;
+  if (out.accepted) {
+    out.dx_m = best.t_m.x();
+    out.dy_m = best.t_m.y();
+    out.dyaw_rad = best.yaw_rad;
+  }
+  return out;
+}
+
+void WallMatcher::stamp(int x, int y) {
+  const int r = int(std::ceil(3.0 * params_.sigma_m / params_.resolution_m));
+  const double inv = 1.0 / (2.0 * params_.sigma_m * params_.sigma_m);
+  for (int j = std::max(0, y - r); j <= std::min(dims_.y() - 1, y + r); ++j) {
+    for (int i = std::max(0, x - r); i <= std::min(dims_.x() - 1, x + r); ++i) {
+      const double d_m = params_.resolution_m * std::hypot(double(i - x), double(j - y));
+      float& l = likelihood_[size_t(j) * size_t(dims_.x()) + size_t(i)];
+      l = std::max(l, float(std::exp(-d_m * d_m * inv)));
+    }
+  }
+}
+
+bool WallMatcher::joins(const WallMatch& m) const {
+  return m.matches < params_.min_matches ||
+         (std::hypot(m.dx_m, m.dy_m) <= params_.join_within_m &&
+          rad_to_deg(std::abs(m.dyaw_rad)) <= params_.join_within_deg);
+}
+
+void WallMatcher::move(const WallMatch& m, const Eigen::Vector2d& pivot_m,
+                       std::vector<Eigen::Vector2f>& points_m) {
+  const float c = float(std::cos(m.dyaw_rad)), s = float(std::sin(m.dyaw_rad));
+  const Eigen::Vector2f pivot = pivot_m.cast<float>();
+  const Eigen::Vector2f t = pivot + Eigen::Vector2d(m.dx_m, m.dy_m).cast<float>();
+  for (Eigen::Vector2f& p : points_m) {
+    const Eigen::Vector2f d = p - pivot;
+    p = Eigen::Vector2f(c * d.x() - s * d.y(), s * d.x() + c * d.y()) + t;
+  }
+}
+
+void WallMatcher::add(const std::vector<Eigen::Vector2f>& points_m) {
+  for (const Eigen::Vector2f& p : points_m) {
+    const int x = int(std::floor((p.x() - origin_m_.x()) / params_.resolution_m));
+    const int y = int(std::floor((p.y() - origin_m_.y()) / params_.resolution_m));
+    if (x < 0 || y < 0 || x >= dims_.x() || y >= dims_.y()) continue;
+    std::uint8_t& n = counts_[size_t(y) * size_t(dims_.x()) + size_t(x)];
+    if (n >= params_.settle_points) continue;
+    if (++n == params_.settle_points) {
+      ++walls_;
+      stamp(x, y);
+    }
+  }
+}
+
+}  // namespace rescue
