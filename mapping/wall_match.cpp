@@ -11,6 +11,14 @@ namespace {
 
 constexpr float kNearWall = 0.3f;  // likelihood of a point about 1.5 sigma from a wall
 
+// The point turned by the angle whose cosine and sine are c, s about the pivot, then shifted
+// by t (world x, y, m).
+Eigen::Vector2f turned(const Eigen::Vector2f& p, float c, float s, const Eigen::Vector2f& pivot,
+                       const Eigen::Vector2f& t) {
+  const float dx = p.x() - pivot.x(), dy = p.y() - pivot.y();
+  return {c * dx - s * dy + pivot.x() + t.x(), s * dx + c * dy + pivot.y() + t.y()};
+}
+
 }  // namespace
 
 WallMatcher::WallMatcher(const Eigen::Vector2d& origin_m, const Eigen::Vector2d& size_m,
@@ -58,12 +66,11 @@ double WallMatcher::mean_likelihood(const std::vector<Eigen::Vector2f>& points_m
                                     const Eigen::Vector2d& pivot_m, double yaw_rad,
                                     const Eigen::Vector2d& t_m) const {
   const float c = float(std::cos(yaw_rad)), s = float(std::sin(yaw_rad));
-  const float px = float(pivot_m.x()), py = float(pivot_m.y());
-  const float tx = float(t_m.x()), ty = float(t_m.y());
+  const Eigen::Vector2f pivot = pivot_m.cast<float>(), t = t_m.cast<float>();
   double sum = 0.0;
   for (const Eigen::Vector2f& p : points_m) {
-    const float dx = p.x() - px, dy = p.y() - py;
-    sum += likelihood(c * dx - s * dy + px + tx, s * dx + c * dy + py + ty);
+    const Eigen::Vector2f q = turned(p, c, s, pivot, t);
+    sum += likelihood(q.x(), q.y());
   }
   return points_m.empty() ? 0.0 : sum / double(points_m.size());
 }
@@ -121,11 +128,11 @@ WallMatch WallMatcher::match(const std::vector<Eigen::Vector2f>& all_points_m,
   }
   // The points near walls at the best correction, in proportion to all the frame's.
   const float c = float(std::cos(best.yaw_rad)), s = float(std::sin(best.yaw_rad));
+  const Eigen::Vector2f pivot = pivot_m.cast<float>(), t = best.t_m.cast<float>();
   int near = 0;
   for (const Eigen::Vector2f& p : points_m) {
-    const float dx = p.x() - float(pivot_m.x()), dy = p.y() - float(pivot_m.y());
-    near += likelihood(c * dx - s * dy + float(pivot_m.x() + best.t_m.x()),
-                       s * dx + c * dy + float(pivot_m.y() + best.t_m.y())) >= kNearWall;
+    const Eigen::Vector2f q = turned(p, c, s, pivot, t);
+    near += likelihood(q.x(), q.y()) >= kNearWall;
   }
   out.matches = int(std::lround(double(near) * double(all_points_m.size()) / double(keep)));
   out.score_before = before;
@@ -161,11 +168,8 @@ void WallMatcher::move(const WallMatch& m, const Eigen::Vector2d& pivot_m,
                        std::vector<Eigen::Vector2f>& points_m) {
   const float c = float(std::cos(m.dyaw_rad)), s = float(std::sin(m.dyaw_rad));
   const Eigen::Vector2f pivot = pivot_m.cast<float>();
-  const Eigen::Vector2f t = pivot + Eigen::Vector2d(m.dx_m, m.dy_m).cast<float>();
-  for (Eigen::Vector2f& p : points_m) {
-    const Eigen::Vector2f d = p - pivot;
-    p = Eigen::Vector2f(c * d.x() - s * d.y(), s * d.x() + c * d.y()) + t;
-  }
+  const Eigen::Vector2f t = Eigen::Vector2d(m.dx_m, m.dy_m).cast<float>();
+  for (Eigen::Vector2f& p : points_m) p = turned(p, c, s, pivot, t);
 }
 
 void WallMatcher::add(const std::vector<Eigen::Vector2f>& points_m) {
