@@ -400,15 +400,19 @@ MissionResult run_mission(const MissionOptions& options) {
   }
   // A mapped frame's depth points up to max_depth_m, every 8th pixel each way (80 x 60 of the
   // 640 x 480), in the world frame as the odometry (with IMU attitude) puts them.
+  constexpr int kStride = 8;
   std::vector<Eigen::Vector3f> frame_points;
+  std::vector<int> frame_columns;  // each point's pixel column / kStride
+  Eigen::Vector3f frame_camera;    // the camera's position (world frame)
   const auto odometry_points = [&](const CameraFrame& frame, float max_depth_m) {
-    constexpr int kStride = 8;
     frame_points.clear();
+    frame_columns.clear();
     const CameraIntrinsics& k = sim.camera().intrinsics();
-    if (frame.depth.pixels.size() != size_t(k.width) * size_t(k.height)) return;
     const Transform T = sim.odometry().T_world_body() * sim.camera().T_body_camera();
     const Eigen::Matrix3f R = T.linear().cast<float>();
     const Eigen::Vector3f t = T.translation().cast<float>();
+    frame_camera = t;
+    if (frame.depth.pixels.size() != size_t(k.width) * size_t(k.height)) return;
     for (int v = kStride / 2; v < k.height; v += kStride) {
       for (int u = kStride / 2; u < k.width; u += kStride) {
         const float z = frame.depth.pixels[size_t(v) * size_t(k.width) + size_t(u)];
@@ -416,17 +420,19 @@ MissionResult run_mission(const MissionOptions& options) {
         const Eigen::Vector3f ray(float((u + 0.5 - k.cx) / k.fx), float((v + 0.5 - k.cy) / k.fy),
                                   1.0f);
         frame_points.push_back(R * (ray * z) + t);
+        frame_columns.push_back(u / kStride);
       }
     }
   };
-  std::vector<Eigen::Vector2f> wall_points;
+  std::vector<Eigen::Vector2f> wall_points, ray_ends;
   const auto match_walls = [&](const CameraFrame& frame) {
     odometry_points(frame, std::numeric_limits<float>::infinity());
     walls->wall_points(frame_points, wall_points);
+    std::vector<Eigen::Vector2f> camera{frame_camera.head<2>()};
     ++wall_stats.frames;
     const Pose2 odom = sim.odometry().pose();
     const Eigen::Vector2d pivot(odom.x_m, odom.y_m);
-    const WallMatch c = walls->match(wall_points, pivot);
+    const WallMatch c = walls->match(wall_points, pivot, camera.front().cast<double>());
     if (c.accepted) {
       const double g = options.wall_match_gain;
       sim.odometry().correct_pose(g * c.dx_m, g * c.dy_m, g * c.dyaw_rad);
@@ -441,6 +447,17 @@ MissionResult run_mission(const MissionOptions& options) {
     if (walls->joins(c)) {
       WallMatcher::move(c, pivot, wall_points);
       walls->add(wall_points);
+      // The space seen: a ray to the farthest point of each pixel column (the rays of a
+      // column's pixels differ in length, hardly in direction).
+      ray_ends.assign(size_t(sim.camera().intrinsics().width / kStride), camera.front());
+      for (size_t i = 0; i < frame_points.size(); ++i) {
+        Eigen::Vector2f& end = ray_ends[size_t(frame_columns[i])];
+        const Eigen::Vector2f p = frame_points[i].head<2>();
+        if ((p - camera.front()).squaredNorm() > (end - camera.front()).squaredNorm()) end = p;
+      }
+      WallMatcher::move(c, pivot, ray_ends);
+      WallMatcher::move(c, pivot, camera);
+      walls->observe(camera.front().cast<double>(), ray_ends);
     }
   };
   const auto anchor_height = [&](const CameraFrame& frame) {

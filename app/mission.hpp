@@ -43,10 +43,10 @@ struct MissionOptions {
   // x, y and heading corrected against the walls seen before (WallMatcher), its height against
   // the ground seen before while the robot stands level (HeightAnchor). Both off by default.
   // Measured on the small arena's exploration, seeds 1-12 (README "Exploration"): with both,
-  // all 12 end explored with >= 95 % of the floor and reach the goal, 10 meet both targets
-  // (without: 6 explored, 5 reach the goal, 8 meet both); but the large arena's exploration
-  // (seed 1) then ends boxed in room S1 at 0.12 (0.36 without) and the generated one's at 0.73
-  // (0.81): wrong wall matches there put the odometry 0.5-0.9 m off. The height anchor alone
+  // all 12 meet both targets (>= 95 % of the floor, every victim), 11 end explored, 10 reach
+  // the goal (without: 8 meet both, 6 explored, 5 reach the goal); but the large arena's
+  // exploration does no better with them (seed 1: 0.29 against 0.36; seed 2: 0.28 against
+  // 0.28), nor the generated one's (seeds 1-4). The height anchor alone
   // cut the height error but moved no target, and with it the small route mission (seed 1)
   // navigated a path 1.87x the shortest (1.05 without; 1.09 both since the detours).
   bool wall_match = false;

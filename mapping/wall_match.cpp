@@ -26,15 +26,18 @@ WallMatcher::WallMatcher(const Eigen::Vector2d& origin_m, const Eigen::Vector2d&
     : params_(params), origin_m_(origin_m) {
   if (!(params.resolution_m > 0.0) || !(size_m.x() > 0.0) || !(size_m.y() > 0.0) ||
       params.settle_points < 1 || params.settle_points > 255 || !(params.sigma_m > 0.0) ||
-      !(params.step_m > 0.0) || !(params.step_deg > 0.0) || params.max_points < 1) {
+      !(params.step_m > 0.0) || !(params.step_deg > 0.0) || params.max_points < 1 ||
+      !(params.unseen_score >= 0.0 && params.unseen_score <= 1.0) || !(params.behind_m >= 0.0)) {
     throw std::invalid_argument(
-        "WallMatcher: positive size, resolution, sigma and steps, 1 <= settle_points <= 255 "
-        "expected");
+        "WallMatcher: positive size, resolution, sigma and steps, 1 <= settle_points <= 255, "
+        "unseen_score in [0, 1] and behind_m >= 0 expected");
   }
   dims_ = Eigen::Vector2i(int(std::ceil(size_m.x() / params.resolution_m)),
                           int(std::ceil(size_m.y() / params.resolution_m)));
   counts_.assign(size_t(dims_.x()) * size_t(dims_.y()), 0);
   likelihood_.assign(counts_.size(), 0.0f);
+  seen_dims_ = (dims_ + Eigen::Vector2i::Ones()) / 2;
+  seen_.assign(size_t(seen_dims_.x()) * size_t(seen_dims_.y()), 0);
 }
 
 void WallMatcher::wall_points(const std::vector<Eigen::Vector3f>& points_world_m,
@@ -62,27 +65,66 @@ float WallMatcher::likelihood(float x_m, float y_m) const {
          ay * ((1.0f - ax) * row1[0] + ax * row1[1]);
 }
 
-double WallMatcher::mean_likelihood(const std::vector<Eigen::Vector2f>& points_m,
-                                    const Eigen::Vector2d& pivot_m, double yaw_rad,
-                                    const Eigen::Vector2d& t_m) const {
+long WallMatcher::cell(double x_m, double y_m) const {
+  const double fx = std::floor((x_m - origin_m_.x()) / params_.resolution_m);
+  const double fy = std::floor((y_m - origin_m_.y()) / params_.resolution_m);
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < dims_.x() && fy < dims_.y())) return -1;
+  return long(fy) * long(dims_.x()) + long(fx);
+}
+
+long WallMatcher::seen_cell(double x_m, double y_m) const {
+  const double fx = std::floor((x_m - origin_m_.x()) / (2.0 * params_.resolution_m));
+  const double fy = std::floor((y_m - origin_m_.y()) / (2.0 * params_.resolution_m));
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < seen_dims_.x() && fy < seen_dims_.y())) return -1;
+  return long(fy) * long(seen_dims_.x()) + long(fx);
+}
+
+bool WallMatcher::unseen(const Eigen::Vector2f& point_m, const Eigen::Vector2f& camera_m) const {
+  const long at = seen_cell(point_m.x(), point_m.y());
+  if (at >= 0 && seen_[size_t(at)]) return false;
+  // Back along the ray, half a cell at a time: a known wall there hides the point's place.
+  const Eigen::Vector2f d = camera_m - point_m;
+  const float length_m = d.norm();
+  if (!(length_m > 0.0f)) return true;
+  const Eigen::Vector2f step = d / length_m * float(0.5 * params_.resolution_m);
+  const int n = int(std::min(double(length_m), params_.behind_m) / (0.5 * params_.resolution_m));
+  Eigen::Vector2f p = point_m;
+  for (int k = 0; k < n; ++k) {
+    p += step;
+    const long c = cell(p.x(), p.y());
+    if (c >= 0 && counts_[size_t(c)] >= params_.settle_points) return false;
+  }
+  return true;
+}
+
+double WallMatcher::mean_score(const std::vector<Eigen::Vector2f>& points_m,
+                               const Eigen::Vector2d& pivot_m, double yaw_rad,
+                               const Eigen::Vector2d& t_m) const {
   const float c = float(std::cos(yaw_rad)), s = float(std::sin(yaw_rad));
   const Eigen::Vector2f pivot = pivot_m.cast<float>(), t = t_m.cast<float>();
+  const float floor = float(params_.unseen_score);
   double sum = 0.0;
-  for (const Eigen::Vector2f& p : points_m) {
-    const Eigen::Vector2f q = turned(p, c, s, pivot, t);
-    sum += likelihood(q.x(), q.y());
+  for (size_t i = 0; i < points_m.size(); ++i) {
+    const Eigen::Vector2f q = turned(points_m[i], c, s, pivot, t);
+    const float l = likelihood(q.x(), q.y());
+    sum += unseen_[i] ? std::max(l, floor) : l;
   }
   return points_m.empty() ? 0.0 : sum / double(points_m.size());
 }
 
 WallMatch WallMatcher::match(const std::vector<Eigen::Vector2f>& all_points_m,
-                             const Eigen::Vector2d& pivot_m) const {
+                             const Eigen::Vector2d& pivot_m,
+                             const Eigen::Vector2d& camera_m) const {
   WallMatch out;
   if (all_points_m.empty() || walls_ == 0) return out;
   // Evenly thinned, in the order seen (a frame's rows, so every part of the view keeps some).
   const size_t keep = std::min(all_points_m.size(), size_t(params_.max_points));
   thinned_.resize(keep);
-  for (size_t i = 0; i < keep; ++i) thinned_[i] = all_points_m[i * all_points_m.size() / keep];
+  unseen_.resize(keep);
+  for (size_t i = 0; i < keep; ++i) {
+    thinned_[i] = all_points_m[i * all_points_m.size() / keep];
+    unseen_[i] = unseen(thinned_[i], camera_m.cast<float>());
+  }
   const std::vector<Eigen::Vector2f>& points_m = thinned_;
   const double search_rad = deg_to_rad(params_.search_deg);
   const double step_rad = deg_to_rad(params_.step_deg);
@@ -96,10 +138,10 @@ WallMatch WallMatcher::match(const std::vector<Eigen::Vector2f>& all_points_m,
     Eigen::Vector2d t_m = Eigen::Vector2d::Zero();
     double score = 0.0;
   };
-  const double before = mean_likelihood(points_m, pivot_m, 0.0, Eigen::Vector2d::Zero());
+  const double before = mean_score(points_m, pivot_m, 0.0, Eigen::Vector2d::Zero());
   Candidate best{0.0, Eigen::Vector2d::Zero(), before};
   const auto consider = [&](double yaw_rad, const Eigen::Vector2d& t_m) {
-    const double score = mean_likelihood(points_m, pivot_m, yaw_rad, t_m) - prior(yaw_rad, t_m);
+    const double score = mean_score(points_m, pivot_m, yaw_rad, t_m) - prior(yaw_rad, t_m);
     if (score > best.score) best = {yaw_rad, t_m, score};
   };
   const int n_t = int(std::floor(params_.search_m / params_.step_m + 1e-9));
@@ -136,7 +178,7 @@ WallMatch WallMatcher::match(const std::vector<Eigen::Vector2f>& all_points_m,
   }
   out.matches = int(std::lround(double(near) * double(all_points_m.size()) / double(keep)));
   out.score_before = before;
-  out.score_after = mean_likelihood(points_m, pivot_m, best.yaw_rad, best.t_m);
+  out.score_after = mean_score(points_m, pivot_m, best.yaw_rad, best.t_m);
   out.accepted = out.matches >= params_.min_matches && best.score - before >= params_.min_gain;
   if (out.accepted) {
     out.dx_m = best.t_m.x();
@@ -174,14 +216,32 @@ void WallMatcher::move(const WallMatch& m, const Eigen::Vector2d& pivot_m,
 
 void WallMatcher::add(const std::vector<Eigen::Vector2f>& points_m) {
   for (const Eigen::Vector2f& p : points_m) {
-    const int x = int(std::floor((p.x() - origin_m_.x()) / params_.resolution_m));
-    const int y = int(std::floor((p.y() - origin_m_.y()) / params_.resolution_m));
-    if (x < 0 || y < 0 || x >= dims_.x() || y >= dims_.y()) continue;
-    std::uint8_t& n = counts_[size_t(y) * size_t(dims_.x()) + size_t(x)];
+    const long i = cell(p.x(), p.y());
+    if (i < 0) continue;
+    seen_[size_t(seen_cell(p.x(), p.y()))] = 1;
+    std::uint8_t& n = counts_[size_t(i)];
     if (n >= params_.settle_points) continue;
     if (++n == params_.settle_points) {
       ++walls_;
-      stamp(x, y);
+      stamp(int(i % dims_.x()), int(i / dims_.x()));
+    }
+  }
+}
+
+void WallMatcher::observe(const Eigen::Vector2d& from_m,
+                          const std::vector<Eigen::Vector2f>& ends_m) {
+  // Each ray sampled every seen cell's half, stopping 2 sigma short of its end (a wall's face there
+  // comes from depth noise that far either side).
+  const double step_m = params_.resolution_m;
+  for (const Eigen::Vector2f& end : ends_m) {
+    const Eigen::Vector2d d = end.cast<double>() - from_m;
+    const double length_m = d.norm() - 2.0 * params_.sigma_m;
+    if (!(length_m > 0.0)) continue;
+    const Eigen::Vector2d step = d / d.norm() * step_m;
+    const int n = int(length_m / step_m);
+    Eigen::Vector2d p = from_m;
+    for (int k = 0; k <= n; ++k, p += step) {
+      if (const long i = seen_cell(p.x(), p.y()); i >= 0) seen_[size_t(i)] = 1;
     }
   }
 }

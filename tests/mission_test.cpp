@@ -115,7 +115,7 @@ TEST(Mission, TheWallsSeenBeforeHoldAGyroThatDrifts) {
   std::filesystem::remove_all(dir);
   const nlohmann::json& a = plain.report["mapping_odometry"];
   const nlohmann::json& b = matched.report["mapping_odometry"];
-  // Measured: 0.46 m and 4.2 deg off at the route's end without the matcher, 0.22 m and
+  // Measured: 0.46 m and 4.2 deg off at the route's end without the matcher, 0.23 m and
   // 2.5 deg with it (the walls first seen on the way carry the drift of their time).
   EXPECT_LT(b["yaw_error_deg"].get<double>(), 0.75 * a["yaw_error_deg"].get<double>())
       << a.dump(2) << b.dump(2);
