@@ -294,6 +294,14 @@ Scenario load_scenario(const std::filesystem::path& path) {
     exploration.finish();
   }
 
+  if (top.has("localization")) {
+    // The odometry corrected while mapping (README "Exploration", "Localization").
+    FieldReader localization = top.map("localization");
+    m.wall_match = localization.boolean_or("wall_match", m.wall_match);
+    m.height_anchor = localization.boolean_or("height_anchor", m.height_anchor);
+    localization.finish();
+  }
+
   if (top.has("modules")) {
     FieldReader modules = top.map("modules");
     m.semantic_map = modules.boolean_or("semantic_map", true);

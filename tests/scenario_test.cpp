@@ -66,6 +66,7 @@ sensing:
   odometry: {gyro_bias: 0.001}
 rates: {metric_map: 15, victim_detector: 10, semantic_points: 30, segmentation_passes: 1}
 modules: {navigate: false}
+localization: {wall_match: true}
 expect:
   - route_completed == true
 )"));
@@ -83,6 +84,8 @@ expect:
   EXPECT_DOUBLE_EQ(s.mission.semantic.segment_every_s, 1.0);
   EXPECT_FALSE(s.mission.navigate);
   EXPECT_TRUE(s.mission.victim_search);
+  EXPECT_TRUE(s.mission.wall_match);
+  EXPECT_FALSE(s.mission.height_anchor);
 }
 
 TEST_F(ScenarioFiles, BadFilesAreRefusedWithTheLineAndField) {
@@ -102,6 +105,10 @@ TEST_F(ScenarioFiles, BadFilesAreRefusedWithTheLineAndField) {
        "sensing.odometry.gyro_drift: unknown field"},
       {"generated_arena: {seed: 3}\nexpect: [route_completed == true]\n",
        "expected exactly one of 'arena'"},
+      {"localization: {wall_matcher: true}\nexpect: [route_completed == true]\n",
+       "localization.wall_matcher: unknown field"},
+      {"localization: {height_anchor: 2}\nexpect: [route_completed == true]\n",
+       "localization.height_anchor:"},
       {"seed: 1\n", "missing required field 'expect'"},
       {"expect: []\n", "expect: expected a list of expectations"},
   };
