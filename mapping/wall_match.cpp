@@ -65,18 +65,19 @@ float WallMatcher::likelihood(float x_m, float y_m) const {
          ay * ((1.0f - ax) * row1[0] + ax * row1[1]);
 }
 
+long WallMatcher::index(double x_m, double y_m, double side_m, const Eigen::Vector2i& dims) const {
+  const double fx = std::floor((x_m - origin_m_.x()) / side_m);
+  const double fy = std::floor((y_m - origin_m_.y()) / side_m);
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < dims.x() && fy < dims.y())) return -1;
+  return long(fy) * long(dims.x()) + long(fx);
+}
+
 long WallMatcher::cell(double x_m, double y_m) const {
-  const double fx = std::floor((x_m - origin_m_.x()) / params_.resolution_m);
-  const double fy = std::floor((y_m - origin_m_.y()) / params_.resolution_m);
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < dims_.x() && fy < dims_.y())) return -1;
-  return long(fy) * long(dims_.x()) + long(fx);
+  return index(x_m, y_m, params_.resolution_m, dims_);
 }
 
 long WallMatcher::seen_cell(double x_m, double y_m) const {
-  const double fx = std::floor((x_m - origin_m_.x()) / (2.0 * params_.resolution_m));
-  const double fy = std::floor((y_m - origin_m_.y()) / (2.0 * params_.resolution_m));
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < seen_dims_.x() && fy < seen_dims_.y())) return -1;
-  return long(fy) * long(seen_dims_.x()) + long(fx);
+  return index(x_m, y_m, 2.0 * params_.resolution_m, seen_dims_);
 }
 
 bool WallMatcher::unseen(const Eigen::Vector2f& point_m, const Eigen::Vector2f& camera_m) const {
@@ -230,8 +231,8 @@ void WallMatcher::add(const std::vector<Eigen::Vector2f>& points_m) {
 
 void WallMatcher::observe(const Eigen::Vector2d& from_m,
                           const std::vector<Eigen::Vector2f>& ends_m) {
-  // Each ray sampled every seen cell's half, stopping 2 sigma short of its end (a wall's face there
-  // comes from depth noise that far either side).
+  // Each ray sampled every half seen cell, stopping 2 sigma short of its end (a wall's face
+  // there comes from depth noise that far either side).
   const double step_m = params_.resolution_m;
   for (const Eigen::Vector2f& end : ends_m) {
     const Eigen::Vector2d d = end.cast<double>() - from_m;

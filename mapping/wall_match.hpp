@@ -103,6 +103,7 @@ class WallMatcher {
   // The cell holding a world point, -1 outside the grid; seen_cell: in seen_'s cells.
   long cell(double x_m, double y_m) const;
   long seen_cell(double x_m, double y_m) const;
+  long index(double x_m, double y_m, double side_m, const Eigen::Vector2i& dims) const;
   // Mean score of the points turned by yaw about the pivot and shifted by t: the likelihood,
   // at least unseen_score for the points flagged in unseen_.
   double mean_score(const std::vector<Eigen::Vector2f>& points_m, const Eigen::Vector2d& pivot_m,
