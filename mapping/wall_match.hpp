@@ -45,8 +45,9 @@ struct WallMatchParams {
   // correction tried: nearly as much as on a wall. A partly seen wall ends where the view
   // ended, not where the wall does; were the unseen space beyond scored 0, a later view of
   // more of the wall would be pulled along it onto the part known (measured: 0.2 m at the
-  // large arena's start, 0.7 m in 6 s beside a wall stub), and a wall's far face, seen
-  // first from the next room, onto its near face. A point behind a known wall is a miss.
+  // large arena's start; the 0.7 m in 6 s beside its wall stub, not traced to a cause, has
+  // not recurred since), and by the same reasoning a wall's far face, seen first from the
+  // next room, onto its near face. A point behind a known wall is a miss.
   double unseen_score = 0.9;
   double behind_m = 0.25;
   // A frame's points join the map at its full correction when that is within these (the
