@@ -75,8 +75,8 @@ TEST(WallMatcher, AShiftedAndTurnedViewOfACornerGivesTheOdometrysError) {
   // it is: its view of the corner lands that far off.
   const double yaw = 1.5 * M_PI / 180.0;
   const std::vector<Eigen::Vector2f> seen = seen_off(truth, pivot, yaw, {0.12, -0.07});
-  const WallMatch c =
-      m.match(seen, pivot + Eigen::Vector2d(0.12, -0.07), pivot + Eigen::Vector2d(0.12, -0.07));
+  const Eigen::Vector2d believed = pivot + Eigen::Vector2d(0.12, -0.07);
+  const WallMatch c = m.match(seen, believed, believed);
   ASSERT_TRUE(c.accepted);
   // The correction undoes it to within the wall's thickness in the map (its points' ripple
   // spreads it over two 2.5 cm cells, and the field is flat across them).
@@ -89,9 +89,9 @@ TEST(WallMatcher, AShiftedAndTurnedViewOfACornerGivesTheOdometrysError) {
   // again from the corrected pose, they agree and join.
   EXPECT_FALSE(m.joins(c));
   std::vector<Eigen::Vector2f> again = seen;
-  WallMatcher::move(c, pivot + Eigen::Vector2d(0.12, -0.07), again);
-  const WallMatch c2 = m.match(again, pivot + Eigen::Vector2d(0.12 + c.dx_m, -0.07 + c.dy_m),
-                               pivot + Eigen::Vector2d(0.12 + c.dx_m, -0.07 + c.dy_m));
+  WallMatcher::move(c, believed, again);
+  const Eigen::Vector2d corrected = believed + Eigen::Vector2d(c.dx_m, c.dy_m);
+  const WallMatch c2 = m.match(again, corrected, corrected);
   EXPECT_TRUE(m.joins(c2)) << c2.dx_m << " " << c2.dy_m << " " << c2.dyaw_rad;
 }
 
@@ -149,7 +149,8 @@ TEST(WallMatcher, AViewPastTheEndOfTheWallSeenSoFarIsNotPulledOntoIt) {
   for (const double unseen : {0.0, WallMatchParams{}.unseen_score}) {
     WallMatchParams params;
     params.unseen_score = unseen;
-    params.min_matches = 200;  // the view's 1.2 m of wall gives 360 points
+    // The view's 1.2 m of wall gives 420 points, 281 of them near the known part at best.
+    params.min_matches = 200;
     WallMatcher m(kOrigin, kSize, params);
     std::vector<Eigen::Vector2f> known, later;
     m.wall_points(wall({1.5, 3.0}, {3.0, 3.0}), known);
