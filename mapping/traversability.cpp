@@ -379,6 +379,11 @@ bool TraversabilityMap::along_slope(size_t i, int dx, int dy) const {
   // Level ground the network took for a ramp (a platform's top often is): any direction.
   if (params_.fitted_ramp_slopes && !ramp_rises(i)) return true;
   const Eigen::Vector2d g = slope_of(i);
+  // Fitted, a slope under half a layer over 0.6 m is level too (a 15.8 deg ramp rises 0.17 m,
+  // a half ramp 0.09 m): past a ramp's top, where the platform's edge is labelled ramp, the
+  // fitted plane tilts a few centimetres whichever way the layers' ragged edges tilt it, and
+  // taking only the move nearest that closed the way onto the platform.
+  if (params_.fitted_ramp_slopes && g.norm() < 0.5 * spec_.resolution_m) return true;
   if (g.norm() < 1e-6) return false;  // a ramp cell whose slope cannot be told: not driven
   const double cos_angle = std::abs(g.x() * dx + g.y() * dy) / (g.norm() * std::hypot(dx, dy));
   // Fitted, only the move nearest the slope: a diagonal step on a ramp turns the robot there, and

@@ -211,7 +211,9 @@ class TraversabilityMap {
   // Off inclined ramps always; on one, when the move (dx, dy) runs within 30 degrees of the
   // slope, up or down: a ramp is driven straight, never across. With fitted_ramp_slopes within
   // 22.5 degrees (the one of the 8 moves nearest the slope), and ramp cells that do not rise
-  // (ramp_rises) are level ground: any move.
+  // (ramp_rises) or whose fitted slope rises less than half a voxel layer over 0.6 m (a
+  // platform's edge labelled ramp past a ramp's top: its slope's direction is the noise of
+  // the layers' ragged edges) are level ground: any move.
   bool along_slope(size_t i, int dx, int dy) const;
   // Ramp cell i's surroundings rise a voxel layer: its slope_of rises more than half a layer
   // over 0.6 m; with fitted_ramp_slopes, the cells of its kind within 3 cells either way span

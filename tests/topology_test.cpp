@@ -516,6 +516,52 @@ TEST(Traversability, APathRunsUpARampWhoseLayersHaveRaggedEdges) {
   EXPECT_TRUE(down < 0 || down > 1.8) << down;
 }
 
+// The network often labels the first half metre of the platform past a ramp's top inclined ramp
+// too. The plane fitted there is nearly level, its slope a few centimetres over 0.6 m in
+// whatever direction the ragged layers tilt it, and taking only the move nearest that
+// direction closed the way onto the platform (the corridor bridge alone, `rescue mission
+// --arena tests/exploration/corridor_bridge.yaml --explore --seed 1 --fitted-ramp-slopes`:
+// `explored` at 60 s with 0.46, the bridge never climbed). Its map's cells there, x 4.0-6.6,
+// y 2.15 down to 0.85 (F floor, R inclined ramp, P flat ramp, . unknown; heights in tenths of a
+// metre): a slope under half a voxel layer over 0.6 m is level ground, any move.
+TEST(Traversability, APathRunsOnFromARampOntoAPlatformLabelledRampAtItsEdge) {
+  const char* kinds[] = {
+      "FFFFFFFRRRRRRRRRRRRRPPPPPPP", "FFFRRRRRRRRRRRRRRRRRRPPPPPP", "FFRRRRRRRRRRRRRRRRPRPPPRRPP",
+      "FFFRRRRRRRRRRRRRRRPPPPRPPPP", "FFFRRRRRRRRRRRRRRRRRRPPPPRP", "FFFRRRRRRRRRRRRRRRRRPPPPPPP",
+      "FFFRRRRRR.RRRRRRRRPRPPPPPPP", "FFFRRRRRRRRRRRRRRRRRRRPPPPP", "FFFRRRRRRRRRRRRRRRRRRRPRPPP",
+      "FFFRRRRRRRRRRRRRRRRRRRRPPPR", "FFFRRRRRRRRRRRRRRRRRRRRPPRR", "FFFRRRRRRRRRRRRRRRRRRRRRRRR",
+      "FFFRRR.RRRRRRRRRRRPRRRRRPRP", "FFFFFFFFRF..RRRRRRRRRPRRRRR"};
+  const char* heights[] = {
+      "000000011222233344444444444", "000000111222233344444444444", "000000111222233344444444444",
+      "000000111222233344444434444", "000000111222333344444444434", "000011111222333344444444434",
+      "000011111022333344444444434", "000011112222333444444444434", "000011112222333444444443434",
+      "000011111222333444444444434", "000011111222333444444444444", "000011112222333444444444444",
+      "000000012222333444444444444", "000000001000333444444444444"};
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(45, 20);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int row = 0; row < 14; ++row) {
+    const int y = 16 - row;  // the rows from the top: y 1.65 down to 0.35 here
+    for (int x = 10; x < 45; ++x) {
+      const size_t i = size_t(y) * 45 + size_t(x);
+      const int col = std::min(x - 10, 26);  // the platform runs on past the cells shown
+      const char k = x - 10 <= 26 ? kinds[row][col] : 'P';
+      kind[i] = k == 'R'   ? CellKind::inclined_ramp
+                : k == 'P' ? CellKind::flat_ramp
+                : k == '.' ? CellKind::unknown
+                           : CellKind::floor;
+      z[i] = 0.1f * float(heights[row][col] - '0');
+    }
+  }
+  TraversabilityParams params;
+  params.level_wheels_on_paths = true;
+  params.ramp_sides_are_drops = true;
+  params.fitted_ramp_slopes = true;
+  const TraversabilityMap map(spec, kind, z, params);
+  EXPECT_GT(map.shortest_path_m({0.5, 1.05}, {4.2, 1.05}), 3.6);
+}
+
 // A skid-steer robot that turns on a slope slides down it (the small arena's east ramp: it
 // turned near the top and fell over the platform's edge 0.54 m from where its odometry put it).
 // With fitted slopes a path on a ramp takes only the one of the 8 moves nearest the slope: on a
