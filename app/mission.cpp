@@ -326,6 +326,23 @@ MissionResult run_mission(const MissionOptions& options) {
       coverage.last_sample_s = t;
     }
   };
+  // The odometry's drift against the truth through the mapping drive, at every camera frame:
+  // mean and largest, and every 10 s [time_s, position error m, yaw error deg] (where a drive
+  // lost its pose: a turn, a ramp, a wall it brushed).
+  struct Drift {
+    double sum_m = 0.0, max_m = 0.0, last_sample_s = -1e9;
+    std::int64_t samples = 0;
+    nlohmann::json timeline = nlohmann::json::array();
+    void sample(double t, const Pose2& odom, const Pose2& truth) {
+      const double e = std::hypot(odom.x_m - truth.x_m, odom.y_m - truth.y_m);
+      sum_m += e, max_m = std::max(max_m, e), ++samples;
+      if (t - last_sample_s >= 10.0) {
+        const double yaw = rad_to_deg(std::abs(wrap_angle_rad(odom.yaw_rad - truth.yaw_rad)));
+        timeline.push_back({t, e, yaw});
+        last_sample_s = t;
+      }
+    }
+  } drift;
   // Share of the mapping drive done, for the pictures at its quarters.
   const auto drive_share = [&] {
     if (explore) return coverage.share;
@@ -489,6 +506,7 @@ MissionResult run_mission(const MissionOptions& options) {
       visibility.observe(frame);
     }
     track.push_back(ground_point());
+    drift.sample(frame.time_s, sim.odometry().pose(), sim.robot().pose2());
     if (navigate && options.topology.history_every_s > 0 && frame.time_s >= next_history_s) {
       const ModuleTiming::Scope timed(timing, "topology");
       next_history_s += options.topology.history_every_s;
@@ -619,6 +637,9 @@ MissionResult run_mission(const MissionOptions& options) {
        std::hypot(mapping_odom.x_m - mapping_truth.x_m, mapping_odom.y_m - mapping_truth.y_m)},
       {"yaw_error_deg",
        rad_to_deg(std::abs(wrap_angle_rad(mapping_odom.yaw_rad - mapping_truth.yaw_rad)))},
+      {"mean_position_error_m", drift.samples ? drift.sum_m / double(drift.samples) : 0.0},
+      {"max_position_error_m", drift.max_m},
+      {"error_timeline", drift.timeline},
       // The height integrated from the wheels on slopes: a slide down a ramp's side or off a
       // platform's edge turns no wheel, and every surface seen after it is mapped that much off.
       {"height_error_m",

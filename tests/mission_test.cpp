@@ -123,6 +123,20 @@ TEST(Mission, TheWallsSeenBeforeHoldAGyroThatDrifts) {
       << a.dump(2) << b.dump(2);
   EXPECT_GT(b["wall_match"]["corrections"].get<int>(), 5) << b.dump(2);
   EXPECT_TRUE(a["wall_match"].is_null());
+  // The drift through the drive (a camera frame's worth short of its end at most): the largest
+  // at least the end's, the mean under it, a sample every 10 s from the start.
+  for (const nlohmann::json* m : {&a, &b}) {
+    const double end_m = (*m)["position_error_m"].get<double>();
+    const double max_m = (*m)["max_position_error_m"].get<double>();
+    EXPECT_GE(max_m, end_m - 0.01) << m->dump(2);
+    EXPECT_LT((*m)["mean_position_error_m"].get<double>(), max_m) << m->dump(2);
+    const nlohmann::json& timeline = (*m)["error_timeline"];
+    ASSERT_GE(timeline.size(), 5u) << m->dump(2);
+    EXPECT_DOUBLE_EQ(timeline[0][0].get<double>(), 0.0);
+    EXPECT_NEAR(timeline[0][1].get<double>(), 0.0, 1e-6);
+    EXPECT_NEAR(timeline[1][0].get<double>() - timeline[0][0].get<double>(), 10.0, 0.1);
+  }
+  EXPECT_LT(b["mean_position_error_m"].get<double>(), a["mean_position_error_m"].get<double>());
 }
 
 TEST(Mission, ReportIsWrittenAtomicallyIntoTheArenaFolder) {
