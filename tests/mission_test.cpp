@@ -124,7 +124,8 @@ TEST(Mission, TheWallsSeenBeforeHoldAGyroThatDrifts) {
   EXPECT_GT(b["wall_match"]["corrections"].get<int>(), 5) << b.dump(2);
   EXPECT_TRUE(a["wall_match"].is_null());
   // The drift through the drive (a camera frame's worth short of its end at most): the largest
-  // at least the end's, the mean under it, a sample every 10 s from the start.
+  // at least the end's, the mean under it, a sample every 10 s from the start; the matcher's
+  // mean the smaller (measured: 0.13 m without it, 0.07 m with).
   for (const nlohmann::json* m : {&a, &b}) {
     const double end_m = (*m)["position_error_m"].get<double>();
     const double max_m = (*m)["max_position_error_m"].get<double>();
