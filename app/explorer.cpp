@@ -355,8 +355,11 @@ bool Explorer::target_still_open() const {
 void Explorer::give_up_target(const std::string& outcome) {
   if (!targets_.empty() && targets_.back().outcome == "running") targets_.back().outcome = outcome;
   // As a look (the map may open the way later, not for ever); a path closed on the way counts
-  // apart.
-  if (!lead_target_) count_attempt(outcome == "unreachable");
+  // apart, and so does a drive that failed far from its goal (a tilt, a hang or the leg's time
+  // run out on the way): it tells of the way, not of the frontier.
+  const bool on_the_way =
+      outcome == "unreachable" || (last_position_m_ - goal_m_).norm() > options_.attempt_radius_m;
+  if (!lead_target_) count_attempt(on_the_way);
 }
 
 void Explorer::count_attempt(bool unreachable) {

@@ -41,6 +41,10 @@ struct ExplorationOptions {
   // margins at a doorway's walls flicker with the noise of their ends, and one map that closed
   // the way gave the large arena's corridor up (seed 1) and ended the exploration there.
   int max_unreachable = 3;
+  // A drive that fails farther than this from its goal counts as a path closed on the way, not
+  // a look: the large arena's frontier past the corridor bridge was given up after one tilt
+  // 10 m from it, on a ramp in room S2 (session 20, every helping option on).
+  double attempt_radius_m = 1.5;
   double give_up_radius_m = 0.5;  // frontier cells this near a given-up one are left out
   // Boxed in where it stands (less than enclosed_area_m2 reachable), the robot plans from
   // every free cell within this as well.
@@ -178,8 +182,8 @@ class Explorer {
   Twist fail_and_back_off(double t_s, const Pose2& pose);
   // No obstacle cell of the map lies in the strip a back-off from `pose` sweeps.
   bool clear_behind(const Pose2& pose) const;
-  // One more look at (or failed drive to) the current frontier, or one more time its path
-  // closed on the way.
+  // One more look at (or drive failed near) the current frontier, or one more time its path
+  // closed (or a drive to it failed) on the way.
   void count_attempt(bool unreachable = false);
   bool target_still_open() const;
   Twist drive_to(const Pose2& pose, const Eigen::Vector2d& target) const;
@@ -204,8 +208,8 @@ class Explorer {
   std::vector<std::uint8_t> ignore_;       // frontier cells given up
   struct Looked {
     Eigen::Vector2d at_m;
-    int times = 0;        // looked at, or a drive there failed (stuck, tilted)
-    int unreachable = 0;  // its path closed on the way
+    int times = 0;        // looked at, or a drive failed near it (stuck, tilted, hung)
+    int unreachable = 0;  // its path closed, or a drive failed, on the way
   };
   std::vector<Looked> looked_;
   std::vector<Eigen::Vector2d> bumped_m_;  // spots the tilt reflex keeps clear

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -92,6 +94,7 @@ struct FakeWorld {
   Pose2 pose{0.6, 0.6, 1.57};
   bool can_move = true;
   double held_from_s = -1.0, held_until_s = -1.0;  // held still (hung on something) then
+  std::function<double(const Pose2&)> pitch_at;    // the chassis' pitch there (none: level)
   std::vector<Eigen::Vector3d> track;
 
   explicit FakeWorld(bool enclosed = false) {
@@ -146,7 +149,7 @@ struct FakeWorld {
     for (; t < seconds && !explorer.done(); t += dt, ++tick) {
       if (tick % 10 == 0) look();
       track.emplace_back(pose.x_m, pose.y_m, 0.0);
-      const Twist u = explorer.update(pose, t);
+      const Twist u = explorer.update(pose, t, pitch_at ? pitch_at(pose) : 0.0);
       if (!can_move || (t >= held_from_s && t < held_until_s)) continue;
       pose.yaw_rad = wrap_angle_rad(pose.yaw_rad + u.omega_radps * dt);
       pose.x_m += u.v_mps * std::cos(pose.yaw_rad) * dt;
@@ -330,6 +333,49 @@ TEST(Explorer, AWayClosedInTheMapOnTheDriveIsTriedAgain) {
   EXPECT_GT(once_unseen, 12) << once.dump(2);  // of the pocket's 24 cells (the border's aside)
   const auto [again, unseen] = explore(ExplorationOptions{}.max_unreachable);
   EXPECT_EQ(unseen, 0) << again.dump(2);
+}
+
+TEST(Explorer, ADriveThatFailsFarFromItsGoalDoesNotGiveTheFrontierUp) {
+  // As above, the pocket at the room's east end is all there is left to see; on the way there,
+  // 3 m from the goal, the robot tilts (a wheel up something the map does not hold), backs off,
+  // and tilts there again on the next try. That tells of the way, not of the frontier: with
+  // every failure a look (the rule before), the frontier is given up at the first, tried again
+  // only by the second pass, given up for good at the second, and the pocket is never seen.
+  const auto explore = [](double attempt_radius_m) {
+    FakeWorld world;
+    const auto pocket = [](int x, int y) { return x >= 55 && y >= 17 && y < 23; };
+    for (int y = 0; y < 40; ++y) {
+      for (int x = 0; x < 60; ++x) {
+        if (!pocket(x, y))
+          world.known[size_t(y) * 60 + size_t(x)] = world.truth[size_t(y) * 60 + size_t(x)];
+      }
+    }
+    int tilts = 0;
+    bool armed = true;  // re-armed once the back-off has taken it back past x 1.1
+    world.pitch_at = [&](const Pose2& p) {
+      armed = armed || p.x_m < 1.1;
+      if (!armed || tilts == 2 || p.x_m < 1.2) return 0.0;
+      ++tilts, armed = false;
+      return deg_to_rad(26.0);
+    };
+    ExplorationOptions options;
+    options.attempt_radius_m = attempt_radius_m;
+    Explorer e(ControllerParams{}, options, [&](bool) { return world.map(); });
+    world.run(e, 900.0);
+    EXPECT_EQ(e.report()["tilt_reflexes"], 2) << e.report().dump(2);
+    EXPECT_EQ(e.end_reason(), "explored") << e.report().dump(2);
+    int unseen = 0;
+    for (int y = 0; y < 40; ++y) {
+      for (int x = 0; x < 59; ++x) {
+        unseen += pocket(x, y) && world.known[size_t(y) * 60 + size_t(x)] == CellKind::unknown;
+      }
+    }
+    return std::make_pair(e.report(), unseen);
+  };
+  const auto [looked, looked_unseen] = explore(std::numeric_limits<double>::infinity());
+  EXPECT_GT(looked_unseen, 12) << looked.dump(2);  // of the pocket's 24 cells
+  const auto [on_the_way, unseen] = explore(ExplorationOptions{}.attempt_radius_m);
+  EXPECT_EQ(unseen, 0) << on_the_way.dump(2);
 }
 
 TEST(Explorer, ATiltHeldForManyTicksIsOneReflex) {
