@@ -288,20 +288,38 @@ TEST(Explorer, BoxedInByTheMarginsItPlansWithTheBodysOwn) {
   EXPECT_GT(coverage, boxed_coverage + 0.5);
 }
 
+// The room known but for a pocket at its east end (x > 5.5 m, y 1.7-2.3 m), reached only
+// through the gap past the wall stub (x 3, y 2.4-3.9).
+bool in_pocket(int x, int y) {
+  return x >= 55 && y >= 17 && y < 23;
+}
+FakeWorld known_but_the_pocket() {
+  FakeWorld world;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 60; ++x) {
+      if (!in_pocket(x, y))
+        world.known[size_t(y) * 60 + size_t(x)] = world.truth[size_t(y) * 60 + size_t(x)];
+    }
+  }
+  return world;
+}
+// The pocket's cells still unseen (the border's aside).
+int unseen_in_pocket(const FakeWorld& world) {
+  int unseen = 0;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 59; ++x) {
+      unseen += in_pocket(x, y) && world.known[size_t(y) * 60 + size_t(x)] == CellKind::unknown;
+    }
+  }
+  return unseen;
+}
+
 TEST(Explorer, AWayClosedInTheMapOnTheDriveIsTriedAgain) {
-  // The room is known but for a pocket at its east end (x > 5.5 m, y 1.7-2.3 m), reached only
-  // through the gap past the wall stub (x 3, y 2.4-3.9). The gap is closed in the first two maps
+  // The room is known but for the pocket. The gap past the stub is closed in the first two maps
   // rebuilt on the drive to each frontier cell aimed at (the margins at a doorway's walls' ends
   // flicker with their noise): given up at the first, the pocket is never seen.
   const auto explore = [](int max_unreachable) {
-    FakeWorld world;
-    const auto pocket = [](int x, int y) { return x >= 55 && y >= 17 && y < 23; };
-    for (int y = 0; y < 40; ++y) {
-      for (int x = 0; x < 60; ++x) {
-        if (!pocket(x, y))
-          world.known[size_t(y) * 60 + size_t(x)] = world.truth[size_t(y) * 60 + size_t(x)];
-      }
-    }
+    FakeWorld world = known_but_the_pocket();
     ExplorationOptions options;
     options.max_unreachable = max_unreachable;
     const Explorer* explorer = nullptr;
@@ -321,13 +339,7 @@ TEST(Explorer, AWayClosedInTheMapOnTheDriveIsTriedAgain) {
     world.run(e, 900.0);
     EXPECT_TRUE(e.done());
     EXPECT_EQ(e.end_reason(), "explored") << e.report().dump(2);
-    int unseen = 0;
-    for (int y = 0; y < 40; ++y) {
-      for (int x = 0; x < 59; ++x) {
-        unseen += pocket(x, y) && world.known[size_t(y) * 60 + size_t(x)] == CellKind::unknown;
-      }
-    }
-    return std::make_pair(e.report(), unseen);
+    return std::make_pair(e.report(), unseen_in_pocket(world));
   };
   const auto [once, once_unseen] = explore(1);
   EXPECT_GT(once_unseen, 12) << once.dump(2);  // of the pocket's 24 cells (the border's aside)
@@ -342,14 +354,7 @@ TEST(Explorer, ADriveThatFailsFarFromItsGoalDoesNotGiveTheFrontierUp) {
   // every failure a look (the rule before), the frontier is given up at the first, tried again
   // only by the second pass, given up for good at the second, and the pocket is never seen.
   const auto explore = [](double attempt_radius_m) {
-    FakeWorld world;
-    const auto pocket = [](int x, int y) { return x >= 55 && y >= 17 && y < 23; };
-    for (int y = 0; y < 40; ++y) {
-      for (int x = 0; x < 60; ++x) {
-        if (!pocket(x, y))
-          world.known[size_t(y) * 60 + size_t(x)] = world.truth[size_t(y) * 60 + size_t(x)];
-      }
-    }
+    FakeWorld world = known_but_the_pocket();
     int tilts = 0;
     bool armed = true;  // re-armed once the back-off has taken it back past x 1.1
     world.pitch_at = [&](const Pose2& p) {
@@ -364,13 +369,7 @@ TEST(Explorer, ADriveThatFailsFarFromItsGoalDoesNotGiveTheFrontierUp) {
     world.run(e, 900.0);
     EXPECT_EQ(e.report()["tilt_reflexes"], 2) << e.report().dump(2);
     EXPECT_EQ(e.end_reason(), "explored") << e.report().dump(2);
-    int unseen = 0;
-    for (int y = 0; y < 40; ++y) {
-      for (int x = 0; x < 59; ++x) {
-        unseen += pocket(x, y) && world.known[size_t(y) * 60 + size_t(x)] == CellKind::unknown;
-      }
-    }
-    return std::make_pair(e.report(), unseen);
+    return std::make_pair(e.report(), unseen_in_pocket(world));
   };
   const auto [looked, looked_unseen] = explore(std::numeric_limits<double>::infinity());
   EXPECT_GT(looked_unseen, 12) << looked.dump(2);  // of the pocket's 24 cells
