@@ -417,6 +417,23 @@ Twist Explorer::fail_and_back_off(double t_s, const Pose2& pose) {
 }
 
 Twist Explorer::update(const Pose2& pose, double t_s, double pitch_rad, double roll_rad) {
+  // The last command held from the last tick to this one.
+  if (last_tick_s_ >= 0.0 && t_s > last_tick_s_) {
+    const double dt = t_s - last_tick_s_;
+    state_s_[static_cast<size_t>(last_state_)] += dt;
+    const size_t motion = last_twist_.v_mps > 0.0          ? 0
+                          : last_twist_.v_mps < 0.0        ? 1
+                          : last_twist_.omega_radps != 0.0 ? 2
+                                                           : 3;
+    motion_s_[motion] += dt;
+  }
+  last_tick_s_ = t_s;
+  last_state_ = state_;
+  last_twist_ = command(pose, t_s, pitch_rad, roll_rad);
+  return last_twist_;
+}
+
+Twist Explorer::command(const Pose2& pose, double t_s, double pitch_rad, double roll_rad) {
   const Eigen::Vector2d p(pose.x_m, pose.y_m);
   // The path moved along since the last update (none at the first: last_position_m_ starts at 0).
   if (state_ != State::spin || spin_started_) driven_m_ += (p - last_position_m_).norm();
@@ -617,6 +634,18 @@ nlohmann::json Explorer::report() const {
           {"tilt_reflexes", reflexes_},
           {"backoffs_held", backoffs_held_},
           {"hangs", hangs_total_},
+          {"time_by_state_s",
+           {{"spin", state_s_[static_cast<size_t>(State::spin)]},
+            {"plan", state_s_[static_cast<size_t>(State::plan)]},
+            {"drive", state_s_[static_cast<size_t>(State::drive)]},
+            {"look", state_s_[static_cast<size_t>(State::look)]},
+            {"hold", state_s_[static_cast<size_t>(State::hold)]},
+            {"backoff", state_s_[static_cast<size_t>(State::backoff)]}}},
+          {"time_by_motion_s",
+           {{"forward", motion_s_[0]},
+            {"backward", motion_s_[1]},
+            {"turning_in_place", motion_s_[2]},
+            {"still", motion_s_[3]}}},
           {"reflexes", reflexes},
           {"targets", targets}};
 }

@@ -6,6 +6,7 @@
 // frontier and replan. Ends when no reachable frontier is left, or with the reason it cannot
 // go on (the mission's time budget ends it from outside).
 
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -153,6 +154,8 @@ class Explorer {
 
  private:
   enum class State { spin, plan, drive, look, hold, backoff, done };
+  // update() without the time accounting.
+  Twist command(const Pose2& pose, double t_s, double pitch_rad, double roll_rad);
   void finish(const std::string& reason);
   void refresh_map(bool final_check);  // the map from the source, with the bumped spots
   // Rebuilds the map; picks the best reachable frontier and its path (false: none), with the
@@ -225,6 +228,13 @@ class Explorer {
   int backoffs_held_ = 0;  // back-offs held still: a wall the map holds behind
   State state_ = State::spin;
   std::string end_reason_;
+  // Where the simulated time went: the last tick's time, state and command, and the seconds
+  // each state and each kind of motion (forward, backward, turning in place, still) held.
+  double last_tick_s_ = -1.0;
+  State last_state_ = State::spin;
+  Twist last_twist_;
+  std::array<double, 7> state_s_{};
+  std::array<double, 4> motion_s_{};
   // The current target.
   size_t goal_cell_ = SIZE_MAX;
   Eigen::Vector2d goal_m_ = Eigen::Vector2d::Zero(), look_at_m_ = Eigen::Vector2d::Zero();

@@ -184,6 +184,36 @@ TEST(Explorer, SeesTheWholeRoomAndEndsWhenNoFrontierIsLeft) {
   EXPECT_LT(t, 300.0);  // the small arena's target: the room is the same size
 }
 
+TEST(Explorer, ItsReportSaysWhereTheTimeWent) {
+  // The unicycle moves exactly as commanded: the seconds driven forward and backward at the
+  // controller's and the back-off's speeds give the track's length, the look round at the
+  // start turns 2 pi at the full turn rate, and the states' and the motions' seconds each add
+  // up to the run's time.
+  FakeWorld world;
+  const ControllerParams controller;
+  const ExplorationOptions options;
+  Explorer explorer(controller, options, [&](bool) { return world.map(); });
+  const double t = world.run(explorer, 900.0);
+  const nlohmann::json report = explorer.report();
+  const nlohmann::json& state = report["time_by_state_s"];
+  const nlohmann::json& motion = report["time_by_motion_s"];
+  const double dt = 1.0 / 30.0;
+  double states = 0.0, motions = 0.0;
+  for (const auto& [name, s] : state.items()) states += s.get<double>();
+  for (const auto& [name, s] : motion.items()) motions += s.get<double>();
+  // The last tick's command (the one that ended it) held for no time.
+  EXPECT_NEAR(states, t - dt, 2 * dt) << report.dump(2);
+  EXPECT_NEAR(motions, t - dt, 2 * dt);
+  EXPECT_NEAR(state["spin"].get<double>(), 2 * kPi / controller.max_turn_rate_radps, 2 * dt);
+  EXPECT_GT(motion["turning_in_place"].get<double>(), state["spin"].get<double>());
+  double track_m = 0.0;
+  for (size_t i = 1; i < world.track.size(); ++i)
+    track_m += (world.track[i] - world.track[i - 1]).head<2>().norm();
+  const double commanded_m = motion["forward"].get<double>() * controller.speed_mps +
+                             motion["backward"].get<double>() * options.backoff_speed_mps;
+  EXPECT_NEAR(commanded_m, track_m, 0.01) << report.dump(2);
+}
+
 TEST(Explorer, AnEnclosedStartEndsWithThatReason) {
   FakeWorld world(true);  // walls round the start, 1.4 m a side
   Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return world.map(); });
