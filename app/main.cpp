@@ -120,6 +120,12 @@ int main(int argc, char** argv) {
   mission_cmd->add_flag("--narrow-to-finish", mission.exploration.narrow_to_finish,
                         "With no frontier left in reach, plan to one the body's margins reach "
                         "(ExplorationOptions)");
+  mission_cmd
+      ->add_option(
+          "--frontier-path-power", mission.exploration.frontiers.path_cost_power,
+          "A frontier's score is its gain over (path + 1 m) to this power (FrontierParams)")
+      ->check(CLI::Range(1.0, 4.0))
+      ->capture_default_str();
   mission_cmd->add_flag("--second-looks", mission.exploration.second_looks,
                         "Look again at a victim glimpsed too few times to report "
                         "(ExplorationOptions)");

@@ -118,7 +118,7 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
     cluster.path_m = best;
     const double gain =
         double(std::min<size_t>(cluster.cells.size(), size_t(params.gain_cap_cells)));
-    cluster.score = gain / (best + params.cost_offset_m);
+    cluster.score = gain / std::pow(best + params.cost_offset_m, params.path_cost_power);
   }
   std::stable_sort(
       clusters.begin(), clusters.end(),

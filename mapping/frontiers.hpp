@@ -22,7 +22,11 @@ struct FrontierParams {
   // A cluster's gain is its size in cells up to this many (a long frontier along an open
   // hall is not worth a long drive more than a room's doorway).
   int gain_cap_cells = 40;
-  double cost_offset_m = 1.0;  // score = gain / (path_m + cost_offset_m)
+  double cost_offset_m = 1.0;  // score = gain / (path_m + cost_offset_m)^path_cost_power
+  // 1: a frontier twice as far is worth half as much. 2 keeps the robot on the frontiers near
+  // it: in the large arena the robot left small frontiers behind in the rooms it had explored
+  // and drove 15-25 m back to them later (session 21).
+  double path_cost_power = 1.0;
 };
 
 struct FrontierCluster {

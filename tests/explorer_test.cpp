@@ -56,6 +56,34 @@ TEST(Frontiers, TheEdgeOfTheSeenFloorIsOneClusterWithAGoalInView) {
   EXPECT_GT(c.score, 0.0);
 }
 
+TEST(Frontiers, ThePathCostsPowerWeighsANearSmallFrontierAgainstAFarLargeOne) {
+  // 10 x 3 m of floor, the robot at x 4 m; a 2 x 5-cell unknown patch west of it (14 frontier
+  // cells, viewed from 1.0 m away), a 10 x 5 one east (30 cells, 2.3 m away). Power 1:
+  // 14 / 2 < 30 / 3.3, the far one first; power 2: 14 / 4 > 30 / 10.9, the near one first.
+  const CellSpec spec = room_spec(100, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int y = 13; y < 18; ++y) {
+    for (int x = 12; x < 14; ++x) kind[size_t(y) * 100 + size_t(x)] = CellKind::unknown;
+    for (int x = 80; x < 90; ++x) kind[size_t(y) * 100 + size_t(x)] = CellKind::unknown;
+  }
+  const TraversabilityMap map = map_of(spec, kind);
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of({4.05, 1.55}))});
+  for (const double power : {1.0, 2.0}) {
+    FrontierParams params;
+    params.path_cost_power = power;
+    std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+    ASSERT_EQ(clusters.size(), 2u);
+    score_frontiers(map, dist, params, clusters);
+    const bool near_first = clusters[0].centroid_m.x() < 4.0;
+    EXPECT_EQ(near_first, power == 2.0)
+        << "power " << power << ": " << clusters[0].cells.size() << " cells, path "
+        << clusters[0].path_m << " m first; " << clusters[1].cells.size() << " cells, path "
+        << clusters[1].path_m << " m second";
+    EXPECT_NEAR(clusters[near_first ? 0 : 1].path_m, 1.0, 0.15);
+    EXPECT_NEAR(clusters[near_first ? 1 : 0].path_m, 2.3, 0.15);
+  }
+}
+
 TEST(Frontiers, SmallAndIgnoredAndHiddenFrontiersAreLeftOut) {
   const CellSpec spec = room_spec(60, 30);
   std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
