@@ -1,8 +1,12 @@
 // The `rescue` program: headless missions, frame dumps, benchmarks and arena checks.
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <limits>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -80,10 +84,26 @@ void add_training_options(CLI::App& cmd, Options& o, const char* batch_help) {
   cmd.add_flag("--resume", o.resume, "Continue from OUT.ckpt");
 }
 
+// OpenBLAS picks its kernels for the CPU as it loads, before main, and the networks' float sums
+// (segmentation, victims, and with them the golden hashes) then differ in the last bits
+// between CPU generations: an AVX-512 machine of this kind gave other victims' hashes than the
+// AVX2 ones the golden file was made on. Unless the caller chose (OPENBLAS_CORETYPE set), the
+// program pins OpenBLAS's Haswell kernels (AVX2 and FMA, which the CPU must have) and starts
+// itself again; if that fails it goes on with the kernels it has.
+void pin_blas_kernels(char** argv) {
+  if (std::getenv("OPENBLAS_CORETYPE") != nullptr) return;
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) return;
+  if (setenv("OPENBLAS_CORETYPE", "Haswell", 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  std::cerr << "rescue: could not restart with OPENBLAS_CORETYPE=Haswell (" << std::strerror(errno)
+            << "); the networks' outputs may differ in the last bits from other CPUs'\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace rescue;
+  pin_blas_kernels(argv);
   CLI::App app{"rescue: a search-and-rescue robot simulator and autonomy stack (headless)"};
   app.require_subcommand(1);
   const std::filesystem::path assets = assets_dir();
