@@ -86,10 +86,11 @@ void add_training_options(CLI::App& cmd, Options& o, const char* batch_help) {
 
 // OpenBLAS picks its kernels for the CPU as it loads, before main, and the networks' float sums
 // (segmentation, victims, and with them the golden hashes) then differ in the last bits
-// between CPU generations: an AVX-512 machine of this kind gave other victims' hashes than the
-// AVX2 ones the golden file was made on. Unless the caller chose (OPENBLAS_CORETYPE set), the
-// program pins OpenBLAS's Haswell kernels (AVX2 and FMA, which the CPU must have) and starts
-// itself again; if that fails it goes on with the kernels it has.
+// between CPUs: an AVX-512 machine of this kind gave other victims' hashes than the golden
+// file's, and the Haswell kernels gave the file's again. Unless the caller chose
+// (OPENBLAS_CORETYPE set), the program pins OpenBLAS's Haswell kernels (AVX2 and FMA, which the
+// CPU must have) and starts itself again (about 0.5 s: the libraries load twice); if that
+// fails it goes on with the kernels it has.
 void pin_blas_kernels(char** argv) {
   if (std::getenv("OPENBLAS_CORETYPE") != nullptr) return;
   if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) return;

@@ -56,7 +56,7 @@ TEST(Frontiers, TheEdgeOfTheSeenFloorIsOneClusterWithAGoalInView) {
   EXPECT_GT(c.score, 0.0);
 }
 
-TEST(Frontiers, ThePathCostsPowerWeighsANearSmallFrontierAgainstAFarLargeOne) {
+TEST(Frontiers, ThePathCostPowerPutsANearSmallFrontierBeforeAFarLargeOne) {
   // 10 x 3 m of floor, the robot at x 4 m; a 2 x 5-cell unknown patch west of it (14 frontier
   // cells, viewed from 1.0 m away), a 10 x 5 one east (30 cells, 2.3 m away). Power 1:
   // 14 / 2 < 30 / 3.3, the far one first; power 2: 14 / 4 > 30 / 10.9, the near one first.
