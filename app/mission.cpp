@@ -327,8 +327,9 @@ MissionResult run_mission(const MissionOptions& options) {
     }
   };
   // The odometry's drift against the truth through the mapping drive, at every camera frame:
-  // mean and largest, and every 10 s [time_s, position error m, yaw error deg] (where a drive
-  // lost its pose: a turn, a ramp, a wall it brushed).
+  // mean and largest, and every 10 s [time_s, position error m, yaw error deg, x error m, y
+  // error m] (where a drive lost its pose: a turn, a ramp, a wall it brushed; x and y signed,
+  // odometry less truth, world frame: which way the map and the victims are shifted).
   struct Drift {
     double sum_m = 0.0, max_m = 0.0, last_sample_s = -1e9;
     std::int64_t samples = 0;
@@ -338,7 +339,7 @@ MissionResult run_mission(const MissionOptions& options) {
       sum_m += e, max_m = std::max(max_m, e), ++samples;
       if (t - last_sample_s >= 10.0) {
         const double yaw = rad_to_deg(std::abs(wrap_angle_rad(odom.yaw_rad - truth.yaw_rad)));
-        timeline.push_back({t, e, yaw});
+        timeline.push_back({t, e, yaw, odom.x_m - truth.x_m, odom.y_m - truth.y_m});
         last_sample_s = t;
       }
     }

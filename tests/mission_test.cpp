@@ -136,6 +136,12 @@ TEST(Mission, TheWallsSeenBeforeHoldAGyroThatDrifts) {
     EXPECT_DOUBLE_EQ(timeline[0][0].get<double>(), 0.0);
     EXPECT_NEAR(timeline[0][1].get<double>(), 0.0, 1e-6);
     EXPECT_NEAR(timeline[1][0].get<double>() - timeline[0][0].get<double>(), 10.0, 0.1);
+    for (const nlohmann::json& sample : timeline) {
+      ASSERT_EQ(sample.size(), 5u) << sample.dump();
+      EXPECT_NEAR(std::hypot(sample[3].get<double>(), sample[4].get<double>()),
+                  sample[1].get<double>(), 1e-9)
+          << sample.dump();
+    }
   }
   EXPECT_LT(b["mean_position_error_m"].get<double>(), a["mean_position_error_m"].get<double>());
 }
