@@ -152,6 +152,9 @@ int main(int argc, char** argv) {
                         "(ExplorationOptions)");
   mission_cmd->add_flag("--locate-support", mission.victims.locate.follow_support,
                         "Victims placed without the surface they are seen over (LocateOptions)");
+  mission_cmd->add_flag("--plane-floor", mission.plane_floor,
+                        "The floor as a plane in the physics, not a box: no slide when turning "
+                        "in place away from the arena's centre (SimulationOptions)");
   mission_cmd->add_flag("--steer-by-truth", mission.steer_by_ground_truth,
                         "Steer by the true pose instead of wheel odometry");
   bool no_depth_noise = false;

@@ -237,6 +237,7 @@ MissionResult run_mission(const MissionOptions& options) {
   SimulationOptions sim_options;
   sim_options.seed = options.seed;
   sim_options.steer_by_ground_truth = options.steer_by_ground_truth;
+  sim_options.plane_floor = options.plane_floor;
   sim_options.faults = options.faults;
   sim_options.faults.glimpse_every_n_frames = std::max(1, options.victims.every_n_frames);
 
@@ -777,6 +778,7 @@ MissionResult run_mission(const MissionOptions& options) {
   r["waypoints"] = sim.follower().waypoint_count();
   r["final_pose"] = pose_json(T_true);
   r["steered_by"] = options.steer_by_ground_truth ? "ground_truth" : "odometry";
+  r["floor_physics"] = options.plane_floor ? "plane" : "box";
   r["depth_noise"] = robot.camera.noise.enabled;
   r["mapped_by"] = options.map_by_ground_truth ? "ground_truth" : "odometry";
   r["odometry"] = {
@@ -959,6 +961,7 @@ const std::vector<std::string>& report_fields() {
       "sim_time_s",      "frames",       "frames_rendered",  "distance_m",
       "route_completed", "stop_reason",  "mapping_drive",    "mapping_odometry",
       "waypoints_reached", "waypoints",  "final_pose",       "steered_by",
+      "floor_physics",
       "depth_noise",     "mapped_by",    "odometry",         "rates_hz",
       "victims_in_view", "metric_map",   "semantic",         "victims",
       "topology",        "navigation",   "coverage",         "exploration",

@@ -32,6 +32,7 @@ struct MissionOptions {
   FaultOptions faults;          // injected faults (scenario `faults`)
   double max_sim_time_s = 0.0;  // 0: the route's own time budget
   bool steer_by_ground_truth = false;
+  bool plane_floor = false;  // SimulationOptions::plane_floor
   // Explore instead of driving the arena's route (an arena without a route always explores):
   // frontiers on the maps as they grow (app/explorer.hpp). Needs the semantic map.
   bool explore = false;

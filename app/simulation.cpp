@@ -58,7 +58,7 @@ Simulation::Simulation(const Arena& arena, const RobotParams& robot,
   physics_ = std::make_unique<PhysicsWorld>(physics);
   Material ground;
   ground.friction = 1.0;
-  victim_bodies_ = add_arena_bodies(model_, *physics_, ground);
+  victim_bodies_ = add_arena_bodies(model_, *physics_, ground, options.plane_floor);
 
   const Pose2 start{arena.robot.at_m.x(), arena.robot.at_m.y(),
                     deg_to_rad(arena.robot.heading_deg)};

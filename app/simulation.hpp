@@ -63,6 +63,10 @@ struct SimulationOptions {
   RenderMode camera_mode = RenderMode::color_depth_label;
   // Which pose the route follower steers by: wheel odometry (as the real robot) or the truth.
   bool steer_by_ground_truth = false;
+  // The floor as a plane in the physics, not a box (add_arena_bodies): a turn in place then
+  // leaves the chassis where it was (off by default until the scenarios' expectations are
+  // measured again with it).
+  bool plane_floor = false;
 };
 
 // What the readers of a camera frame need from it: nothing (the frame is counted, not

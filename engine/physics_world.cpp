@@ -101,6 +101,14 @@ BodyId PhysicsWorld::add_static_box(const Transform& T_world_box,
                          0.0, material);
 }
 
+BodyId PhysicsWorld::add_static_plane(double height_m, const Material& material) {
+  btTransform pose;
+  pose.setIdentity();
+  return impl_->add_body(
+      std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), btScalar(height_m)), pose, 0.0,
+      material);
+}
+
 BodyId PhysicsWorld::add_static_convex(const std::vector<Eigen::Vector3d>& points_world_m,
                                        const Material& material) {
   if (points_world_m.size() < 4) throw std::invalid_argument("physics: a hull needs 4 points");

@@ -36,6 +36,11 @@ class PhysicsWorld {
   // A fixed box of half extents (m) at T_world_box.
   BodyId add_static_box(const Transform& T_world_box, const Eigen::Vector3d& half_extents_m,
                         const Material& material);
+  // The fixed ground: a level plane at height_m, without end. Bullet's contacts of the wheels'
+  // cylinders with a box the size of an arena's floor lose precision away from its centre: a
+  // P3-AT's full turn in place slid its chassis 4-10 cm 2-25 m from the centre, up to 1.4 cm
+  // at it; on a plane under 1 mm anywhere (measured in session 22).
+  BodyId add_static_plane(double height_m, const Material& material);
   // A fixed convex hull of points given in the world frame (m).
   BodyId add_static_convex(const std::vector<Eigen::Vector3d>& points_world_m,
                            const Material& material);

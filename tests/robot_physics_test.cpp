@@ -1,11 +1,13 @@
 // The P3-AT in Bullet: speed tracking, ramp climbing and holding, closed-loop turning.
 
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "app/simulation.hpp"
 #include "test_scenes.hpp"
+#include "world/arena_file.hpp"
 
 namespace rescue {
 namespace {
@@ -104,6 +106,43 @@ TEST(RobotPhysics, GyroOdometryTracksAStraightDriveAndATurn) {
   // Wheel distance overestimates slightly while turning in place (wheels slip); 3 cm over 2 m.
   EXPECT_LT(std::hypot(truth.x_m - odom.x_m, truth.y_m - odom.y_m), 0.03);
   EXPECT_LT(std::abs(rad_to_deg(wrap_angle_rad(truth.yaw_rad - odom.yaw_rad))), 0.5);
+}
+
+TEST(RobotPhysics, OnAPlaneFloorAnInPlaceTurnLeavesTheChassisWhereItWas) {
+  // On a box the size of the large arena's floor, Bullet's contacts lose precision away from
+  // its centre: a full turn in place slid the chassis 4-10 cm 2-25 m from it. With the floor
+  // as a plane (SimulationOptions::plane_floor): under 1 cm anywhere, either way round.
+  const RobotParams params = test::p3at_params();
+  const auto slide_m = [&](const std::string& at, double rate, bool plane) {
+    SimulationOptions options = physics_only();
+    options.plane_floor = plane;
+    Simulation sim(parse_arena("format: rescue-arena/1\nname: floor\nsize: [52, 15]\n"
+                               "perimeter: false\nrobot: {at: " +
+                                   at + ", heading: 90}\ngoal: [1, 1]\n",
+                               "floor"),
+                   params, options);
+    run_for(sim, 1.0);  // settle on the wheels
+    const Pose2 start = sim.robot().pose2();
+    sim.set_command_override(Twist{0.0, rate});
+    double turned = 0.0, last = start.yaw_rad;
+    for (int i = 0; i < 240 * 30 && turned < 2.0 * M_PI; ++i) {
+      sim.step();
+      turned += std::abs(wrap_angle_rad(sim.robot().pose2().yaw_rad - last));
+      last = sim.robot().pose2().yaw_rad;
+    }
+    EXPECT_GE(turned, 2.0 * M_PI) << "at " << at << ", rate " << rate;
+    sim.set_command_override(Twist{0.0, 0.0});
+    run_for(sim, 1.0);
+    const Pose2 end = sim.robot().pose2();
+    return std::hypot(end.x_m - start.x_m, end.y_m - start.y_m);
+  };
+  for (const std::string at : {"[26.0, 7.5]", "[1.2, 7.5]"}) {
+    for (const double rate : {0.8, -0.8}) {
+      EXPECT_LT(slide_m(at, rate, true), 0.01) << "at " << at << ", rate " << rate;
+    }
+  }
+  // The box's slide, 25 m from its centre (measured 9 cm): what the plane is for.
+  EXPECT_GT(slide_m("[1.2, 7.5]", 0.8, false), 0.03);
 }
 
 }  // namespace

@@ -59,6 +59,7 @@ TEST_F(ScenarioFiles, EveryShippedScenarioLoads) {
 TEST_F(ScenarioFiles, OverridesReachTheMission) {
   const Scenario s = load_scenario(write(R"(name: quick
 seed: 9
+plane_floor: true
 route: [[0.6, 1.8], [1.5, 1.2]]
 goal: [1.0, 1.0]
 sensing:
@@ -72,6 +73,7 @@ expect:
 )"));
   EXPECT_EQ(s.name, "quick");
   EXPECT_EQ(s.mission.seed, 9u);
+  EXPECT_TRUE(s.mission.plane_floor);
   ASSERT_EQ(s.mission.arena->route_m.size(), 2u);
   EXPECT_EQ(s.mission.arena->goal_m, Eigen::Vector2d(1.0, 1.0));
   const RobotParams shipped = load_robot_params(test::asset("robots/p3at.yaml"));

@@ -146,9 +146,12 @@ bool solid_contains(const ArenaSolid& solid, const Eigen::Vector3d& point_m) {
 }
 
 std::vector<BodyId> add_arena_bodies(const ArenaModel& model, PhysicsWorld& physics,
-                                     const Material& ground) {
+                                     const Material& ground, bool plane_floor) {
   for (const ArenaSolid& solid : model.solids) {
-    if (solid.shape == ArenaSolid::Shape::box) {
+    if (plane_floor && solid.cls == SemanticClass::floor && solid.element_index < 0) {
+      physics.add_static_plane(solid.T_world_box.translation().z() + solid.half_extents_m.z(),
+                               ground);
+    } else if (solid.shape == ArenaSolid::Shape::box) {
       physics.add_static_box(solid.T_world_box, solid.half_extents_m, ground);
     } else {
       std::vector<Eigen::Vector3d> points = solid.bottom_m;

@@ -52,9 +52,10 @@ Mesh build_victim_mesh(const VictimTruth& victim);
 // True when a point (world frame, m) lies inside the solid (boundary included).
 bool solid_contains(const ArenaSolid& solid, const Eigen::Vector3d& point_m);
 
-// Adds every solid and victim as a static body.
+// Adds every solid and victim as a static body; with plane_floor, the floor slab's top as a
+// plane (PhysicsWorld::add_static_plane says why).
 // Returns the victims' bodies, one per victim in model.victims' order.
 std::vector<BodyId> add_arena_bodies(const ArenaModel& model, PhysicsWorld& physics,
-                                     const Material& ground);
+                                     const Material& ground, bool plane_floor = false);
 
 }  // namespace rescue
