@@ -110,7 +110,7 @@ TEST(RobotPhysics, GyroOdometryTracksAStraightDriveAndATurn) {
 
 TEST(RobotPhysics, OnAPlaneFloorAnInPlaceTurnLeavesTheChassisWhereItWas) {
   // On a box the size of the large arena's floor, Bullet's contacts lose precision away from
-  // its centre: a full turn in place slid the chassis 4-10 cm 2-25 m from it. With the floor
+  // its centre: a full turn in place slid the chassis 9-10 cm 25 m from it. With the floor
   // as a plane (SimulationOptions::plane_floor): under 1 cm anywhere, either way round.
   const RobotParams params = test::p3at_params();
   const auto slide_m = [&](const std::string& at, double rate, bool plane) {
