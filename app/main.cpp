@@ -138,6 +138,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   mission_cmd->add_flag("--fitted-ramp-slopes", mission.topology.traversability.fitted_ramp_slopes,
                         "Ramps' slopes from a plane fitted to their cells (TraversabilityParams)");
+  mission_cmd->add_flag("--level-ramps-are-floor",
+                        mission.topology.traversability.level_ramps_are_floor,
+                        "Ramp cells on level ground are floor (TraversabilityParams)");
+  mission_cmd->add_flag("--look-at-start", mission.exploration.frontiers.assumed_is_frontier,
+                        "The ground round the start the camera has not seen is a frontier too "
+                        "(FrontierParams)");
   mission_cmd->add_flag("--narrow-to-finish", mission.exploration.narrow_to_finish,
                         "With no frontier left in reach, plan to one the body's margins reach "
                         "(ExplorationOptions)");
@@ -464,6 +470,8 @@ int main(int argc, char** argv) {
       ->expected(2);
   trav_cmd->add_flag("--fitted-ramp-slopes", trav_options.params.fitted_ramp_slopes,
                      "Ramps' slopes from a plane fitted to their cells (TraversabilityParams)");
+  trav_cmd->add_flag("--level-ramps-are-floor", trav_options.params.level_ramps_are_floor,
+                     "Ramp cells on level ground are floor (TraversabilityParams)");
   trav_cmd
       ->add_option("--robot-radius", trav_options.params.robot_radius_m,
                    "Obstacles and drops are inflated by this (m)")

@@ -33,6 +33,10 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
     for (int x = 0; x < nx; ++x) {
       const size_t i = map.index({x, y});
       if (!walkable(map.kind(i)) || (ignore && (*ignore)[i])) continue;
+      if (params.assumed_is_frontier && map.assumed(i)) {
+        frontier[i] = 1;
+        continue;
+      }
       static const int kSides[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
       for (const auto& d : kSides) {
         const Eigen::Vector2i c(x + d[0], y + d[1]);
@@ -108,6 +112,9 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
             !map.level_round(gi)) {
           continue;
         }
+        // Unseen ground is looked at from seen ground: from within it the camera looks out,
+        // and the cells nearer than its blind range stay unseen.
+        if (params.assumed_is_frontier && map.assumed(f) && map.unseen(gi)) continue;
         if (!in_sight(map, map.centre_of(g), f_m)) continue;
         best = distance_m[gi];
         cluster.goal_cell = gi;

@@ -27,6 +27,12 @@ struct FrontierParams {
   // it: in the large arena the robot left small frontiers behind in the rooms it had explored
   // and drove 15-25 m back to them later (session 21).
   double path_cost_power = 1.0;
+  // Ground the map takes for floor unseen (TraversabilityMap::assumed: round the start, which
+  // the camera's blind range hides) is frontier too, looked at from seen ground: the coverage
+  // counts it unseen, and three of six explorations of the small arena on a plane floor ended
+  // with the start's corner never seen (88-113 cells of the reachable floor unknown). Off by
+  // default (`rescue mission --look-at-start`): see README "Exploration".
+  bool assumed_is_frontier = false;
 };
 
 struct FrontierCluster {
@@ -38,7 +44,8 @@ struct FrontierCluster {
   double score = 0.0;
 };
 
-// Frontier cells: walkable cells (floor, inclined or flat ramp) with an unknown 4-neighbour;
+// Frontier cells: walkable cells (floor, inclined or flat ramp) with an unknown 4-neighbour,
+// and with assumed_is_frontier the cells the map assumes;
 // clustered 8-connected, clusters under min_cluster_cells dropped. Cells where `ignore` is set
 // (if given, one flag per cell) are left out.
 std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,

@@ -44,6 +44,7 @@ TraversabilityMap::TraversabilityMap(const CellSpec& spec, std::vector<CellKind>
     throw std::invalid_argument("TraversabilityMap: per-cell arrays differ from the cell count");
   }
   smooth_noise();
+  if (params_.level_ramps_are_floor) relabel_level_ramps();
   update_margins();
 }
 
@@ -89,6 +90,32 @@ void TraversabilityMap::smooth_noise() {
       surface_z_[i] = median[i];
     }
   }
+}
+
+void TraversabilityMap::relabel_level_ramps() {
+  constexpr int kSpan = 3;
+  const double half_layer = 0.5 * spec_.resolution_m;
+  std::vector<CellKind> kind = kind_;
+  for (size_t i = 0; i < kind_.size(); ++i) {
+    if (kind_[i] != CellKind::inclined_ramp || surface_z_[i] > params_.max_step_m) continue;
+    const Eigen::Vector2i cell = cell_at(i);
+    int walkable_cells = 0, off_layer = 0, east = 0, west = 0, north = 0, south = 0;
+    for (int dy = -kSpan; dy <= kSpan; ++dy) {
+      for (int dx = -kSpan; dx <= kSpan; ++dx) {
+        const Eigen::Vector2i c(cell.x() + dx, cell.y() + dy);
+        if (!contains(c) || !walkable(kind_[index(c)])) continue;
+        ++walkable_cells;
+        off_layer += std::abs(surface_z_[index(c)] - surface_z_[i]) > half_layer;
+        east += dx >= 2, west += dx <= -2, north += dy >= 2, south += dy <= -2;
+      }
+    }
+    if (std::min({east, west, north, south}) < kSpan ||
+        off_layer > params_.level_ramp_outliers * walkable_cells) {
+      continue;
+    }
+    kind[i] = CellKind::floor;
+  }
+  kind_ = std::move(kind);
 }
 
 int TraversabilityMap::ramp_cells_round(size_t i) const {
@@ -175,6 +202,7 @@ void TraversabilityMap::mark_driven(const std::vector<Eigen::Vector3d>& track_m,
       if (!contains(q) || kind_[index(q)] != CellKind::unknown) continue;
       kind_[index(q)] = CellKind::floor;
       surface_z_[index(q)] = float(p.z());
+      mark_unseen(index(q), kDriven);
     }
   }
   margins_stale_ = true;
@@ -217,6 +245,7 @@ void TraversabilityMap::assume_floor(const std::vector<size_t>& cells, double z_
     if (i >= kind_.size() || kind_[i] != CellKind::unknown) continue;
     kind_[i] = CellKind::floor;
     surface_z_[i] = float(z_m);
+    mark_unseen(i, kAssumed);
   }
   margins_stale_ = true;
 }
@@ -224,7 +253,9 @@ void TraversabilityMap::assume_floor(const std::vector<size_t>& cells, double z_
 void TraversabilityMap::mark_obstacle(const Eigen::Vector2d& p_m, double radius_m) {
   const Eigen::Vector2i c = cell_of(p_m);
   for (const Eigen::Vector2i& d : disc(radius_m / spec_.resolution_m)) {
-    if (contains(c + d)) kind_[index(c + d)] = CellKind::obstacle;
+    if (!contains(c + d)) continue;
+    kind_[index(c + d)] = CellKind::obstacle;
+    if (!unseen_.empty()) unseen_[index(c + d)] = 0;
   }
   margins_stale_ = true;
 }

@@ -59,6 +59,17 @@ struct TraversabilityParams {
   // corridor bridge; `rescue mission --fitted-ramp-slopes`). Off by default: the small arena's
   // explorations do worse with it (README "Exploration").
   bool fitted_ramp_slopes = false;
+  // Inclined-ramp cells on level ground at the floor's height (within max_step_m of z = 0) are
+  // floor: the walkable cells within 3 cells either way, some on each of the four sides, lie in
+  // the cell's own voxel layer, all but level_ramp_outliers of them (noise). A ramp's 7 x 7
+  // block spans two layers, with 3 in 7 of its cells or more off the centre's (a 15.8 deg
+  // ramp's layers step every 0.36 m). The network labels patches of level floor inclined ramp
+  // (the small arena: 316 of 1868 floor voxels in one exploration), and a ramp cell's rules
+  // (moves along its slope only, none where it has no slope, no goal on it) boxed the robot in
+  // among them. Not above the floor: a ramp's top layer is level too, and with goals there
+  // the robot turned at the east ramp's top and fell off its side (2 of 6 explorations).
+  bool level_ramps_are_floor = false;
+  double level_ramp_outliers = 0.15;
   // Paths keep away from obstacles and drops: a move onto a cell nearer than clearance_cost_m
   // to one costs its length times 1 + clearance_cost_weight * (1 - distance / clearance_cost_m)
   // (0: off, paths are shortest). The margin of robot_radius_m lets a path pass a wall's end
@@ -114,8 +125,12 @@ class TraversabilityMap {
   // later maps apply them with assume_floor (a cell seen from elsewhere later, past a wall
   // inside the blind range, would otherwise open a way through it).
   std::vector<size_t> floor_round(const Eigen::Vector3d& p_m, double radius_m) const;
-  // The unknown ones among `cells` become floor at height z_m.
+  // The unknown ones among `cells` become floor at height z_m, and are marked assumed.
   void assume_floor(const std::vector<size_t>& cells, double z_m);
+  // Cell i is floor by assume_floor only: the camera has not seen it.
+  bool assumed(size_t i) const { return !unseen_.empty() && unseen_[i] == kAssumed; }
+  // Cell i is floor by assume_floor or mark_driven only.
+  bool unseen(size_t i) const { return !unseen_.empty() && unseen_[i] != 0; }
   // Cells within radius_m of p (world x, y) become obstacles (something the robot ran into
   // that the map does not hold).
   void mark_obstacle(const Eigen::Vector2d& p_m, double radius_m);
@@ -244,6 +259,8 @@ class TraversabilityMap {
   std::vector<float> median_surface() const;
   // Cells more than a step from that median (a mislabelled or noisy voxel's column) take it.
   void smooth_noise();
+  // level_ramps_are_floor, on the smoothed surface.
+  void relabel_level_ramps();
   // A walkable cell beside a drop: a 4-neighbour whose median surface is more than max_step_m
   // from its own (with ramp_sides_are_drops, a layer or more across an inclined ramp's side),
   // or an unknown 4-neighbour of a raised surface that is not a hole in it.
@@ -258,6 +275,14 @@ class TraversabilityMap {
   TraversabilityParams params_;
   std::vector<CellKind> kind_;
   std::vector<float> surface_z_;
+  // Per cell 0, or floor by kDriven (mark_driven) or kAssumed (assume_floor) only; empty when
+  // none is.
+  static constexpr std::uint8_t kDriven = 1, kAssumed = 2;
+  std::vector<std::uint8_t> unseen_;
+  void mark_unseen(size_t i, std::uint8_t how) {
+    if (unseen_.empty()) unseen_.assign(kind_.size(), 0);
+    unseen_[i] = how;
+  }
   std::vector<std::uint8_t> blocked_;
   std::vector<float> clearance_;  // with clearance_cost_m > 0, per cell
   bool margins_stale_ = true;

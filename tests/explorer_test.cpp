@@ -114,6 +114,42 @@ TEST(Frontiers, SmallAndIgnoredAndHiddenFrontiersAreLeftOut) {
   EXPECT_EQ(clusters[0].score, 0.0);
 }
 
+TEST(Frontiers, GroundAssumedUnseenIsAFrontierLookedAtFromSeenGround) {
+  // 6 x 3 m of floor seen but for a disc of 0.6 m round the robot at (1.5, 1.5): the cells
+  // within 0.25 m of it driven on, the rest of the disc assumed floor (as round the start).
+  const CellSpec spec = room_spec(60, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  const Eigen::Vector2d robot(1.55, 1.55);
+  std::vector<size_t> round;
+  for (size_t i = 0; i < kind.size(); ++i) {
+    const Eigen::Vector2d c(0.1 * double(i % 60) + 0.05, 0.1 * double(i / 60) + 0.05);
+    if ((c - robot).norm() > 0.6) continue;
+    kind[i] = CellKind::unknown;
+    round.push_back(i);
+  }
+  TraversabilityMap map = map_of(spec, kind);
+  map.mark_driven({{robot.x(), robot.y(), 0.0}}, 0.25);
+  map.assume_floor(round, 0.0);
+  map.update_margins();
+  EXPECT_TRUE(find_frontiers(map, FrontierParams{}).empty());  // nothing unknown is left
+  FrontierParams params;
+  params.assumed_is_frontier = true;
+  std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+  ASSERT_EQ(clusters.size(), 1u);
+  size_t assumed = 0;
+  for (const size_t i : clusters[0].cells) assumed += map.assumed(i);
+  EXPECT_EQ(assumed, clusters[0].cells.size());
+  EXPECT_GT(assumed, 60u);
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of(robot))});
+  score_frontiers(map, dist, params, clusters);
+  ASSERT_NE(clusters[0].goal_cell, SIZE_MAX);
+  // Not from the driven or assumed cells, where the camera would look out of the disc.
+  EXPECT_FALSE(map.unseen(clusters[0].goal_cell));
+  EXPECT_GT((map.centre_of(clusters[0].goal_cell) - robot).norm(), 0.6);
+  EXPECT_GE((map.centre_of(clusters[0].goal_cell) - clusters[0].look_at_m).norm(),
+            FrontierParams{}.view_min_m - 1e-9);
+}
+
 // A room with a wall stub; a unicycle robot; a camera that reveals the true cells between 0.8
 // and 3.5 m within +-29 degrees of its heading that no obstacle cell hides.
 struct FakeWorld {
@@ -210,6 +246,48 @@ TEST(Explorer, SeesTheWholeRoomAndEndsWhenNoFrontierIsLeft) {
   EXPECT_GE(world.coverage(), 0.95) << explorer.report().dump(2);
   EXPECT_GT(explorer.frontiers_visited(), 1);
   EXPECT_LT(t, 300.0);  // the small arena's target: the room is the same size
+}
+
+// The cells round the start (within the explorer's start_radius_m) that are truly floor and
+// that the camera has seen, of all of them.
+double start_seen_share(const FakeWorld& world) {
+  const TraversabilityMap t = world.truth_map();
+  size_t n = 0, seen = 0;
+  for (size_t i = 0; i < t.spec().cell_count(); ++i) {
+    if ((t.centre_of(i) - Eigen::Vector2d(0.6, 0.6)).norm() > ExplorationOptions{}.start_radius_m ||
+        world.truth[i] != CellKind::floor) {
+      continue;
+    }
+    ++n;
+    seen += world.known[i] == CellKind::floor;
+  }
+  return double(seen) / double(n);
+}
+
+TEST(Explorer, TheGroundRoundTheStartIsLookedAtToo) {
+  // The room known but for the ground round the start: the camera sees nothing nearer than
+  // 0.8 m, the look round at the start leaves it unseen, and the map takes it for floor so that
+  // the robot can plan from it. As a frontier it is looked at; without, only where the look
+  // round left cells unknown beside the walls.
+  const auto explore = [](bool assumed_is_frontier) {
+    FakeWorld world;
+    const TraversabilityMap t = world.truth_map();
+    for (size_t i = 0; i < world.spec.cell_count(); ++i) {
+      if ((t.centre_of(i) - Eigen::Vector2d(0.6, 0.6)).norm() > ExplorationOptions{}.start_radius_m)
+        world.known[i] = world.truth[i];
+    }
+    ExplorationOptions options;
+    options.frontiers.assumed_is_frontier = assumed_is_frontier;
+    Explorer explorer(ControllerParams{}, options, [&](bool) { return world.map(); });
+    world.run(explorer, 900.0);
+    EXPECT_EQ(explorer.end_reason(), "explored") << explorer.report().dump(2);
+    return start_seen_share(world);
+  };
+  // Measured: 0.52 of it seen, 0.25 without (each look from seen ground leaves what lies
+  // within 0.8 m of the robot unseen, and a cluster under 8 cells is not looked at).
+  const double looked = explore(true), left = explore(false);
+  EXPECT_GE(looked, 0.5) << left;
+  EXPECT_GT(looked, left + 0.2) << left;
 }
 
 TEST(Explorer, ItsReportSaysWhereTheTimeWent) {

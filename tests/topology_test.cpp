@@ -485,6 +485,44 @@ TEST(Traversability, ARampsSideIsADropOnlyWhereItStandsALayerAboveTheFloor) {
   EXPECT_FALSE(fitted.free_at({1.45, beside}));
 }
 
+// The network labels patches of level floor inclined ramp, and a ramp cell's rules (a path on it
+// runs along its slope; one whose slope is nil is not driven at all) closed the floor there (the
+// small arena on a plane floor, seed 1: 0.4 m^2 reachable where the robot stood; 5.0 m^2 with
+// the rule, `rescue traversability OUT/small_6x4 --level-ramps-are-floor`). With
+// level_ramps_are_floor such a patch is floor, and a ramp keeps its label and its rules.
+TEST(Traversability, LevelGroundLabelledRampIsFloorAndARampStaysARamp) {
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(50, 40);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int y = 10; y < 30; ++y) {  // a ramp up the x axis over x 1.0-3.0, y 1.0-3.0
+    for (int x = 10; x < 30; ++x) {
+      z[size_t(y) * 50 + size_t(x)] = 0.1f * float((x - 10) / 4);
+      kind[size_t(y) * 50 + size_t(x)] = CellKind::inclined_ramp;
+    }
+  }
+  for (int y = 0; y < 40; ++y) {  // level floor labelled ramp across the map, x 3.4-4.6
+    for (int x = 34; x < 46; ++x) kind[size_t(y) * 50 + size_t(x)] = CellKind::inclined_ramp;
+  }
+  TraversabilityParams params;
+  params.level_wheels_on_paths = true;
+  params.ramp_sides_are_drops = true;
+  const TraversabilityMap labels(spec, kind, z, params);
+  params.level_ramps_are_floor = true;
+  const TraversabilityMap level(spec, kind, z, params);
+  EXPECT_LT(labels.shortest_path_m({2.0, 3.5}, {4.9, 3.5}), 0.0);  // the defect
+  EXPECT_NEAR(level.shortest_path_m({2.0, 3.5}, {4.9, 3.5}), 2.9, 0.05);
+  EXPECT_EQ(level.kind_at({4.0, 2.0}), CellKind::floor);
+  for (const Eigen::Vector2d& p :
+       {Eigen::Vector2d(1.25, 2.0), Eigen::Vector2d(2.0, 2.0), Eigen::Vector2d(2.85, 1.15)}) {
+    EXPECT_EQ(level.kind_at(p), CellKind::inclined_ramp) << p.transpose();
+  }
+  // Its side a layer above the floor is still a drop, and the way up the middle still open.
+  const double beside = 1.0 - 0.5 * params.robot_radius_m;
+  EXPECT_FALSE(level.free_at({1.45, beside}));
+  EXPECT_GT(level.shortest_path_m({0.5, 2.05}, {2.55, 2.05}), 0.0);
+}
+
 // A ramp as the metric map draws it: voxel layers 0.1 m apart whose edges run a cell or two
 // ragged across it. Paths that keep the wheels level run up a ramp along its slope only; the
 // slope read off two cells 3 either way (the default) turns 45 degrees where one sits across a
