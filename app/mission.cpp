@@ -309,6 +309,7 @@ MissionResult run_mission(const MissionOptions& options) {
     const ModuleTiming::Scope timed(timing, "truth_scoring");
     TraversabilityParams body = options.topology.traversability;
     body.robot_radius_m = body.body_radius_m;
+    body.level_ramps_are_floor = false;  // the truth's labels are right
     const Pose2 s = sim.robot().pose2();
     reachable.emplace(sim.model(), cells_of(mapper->grid().spec()), body,
                       Eigen::Vector2d(s.x_m, s.y_m));
@@ -708,6 +709,7 @@ MissionResult run_mission(const MissionOptions& options) {
       const ModuleTiming::Scope timed(timing, "truth_scoring");
       TraversabilityParams body = options.topology.traversability;
       body.robot_radius_m = body.body_radius_m;
+      body.level_ramps_are_floor = false;
       truth_map.emplace(true_traversability(sim.model(), topology->map.spec(), body));
       const Pose2 true_start = sim.robot().pose2();
       shortest_m = truth_map->shortest_path_m({true_start.x_m, true_start.y_m}, arena.goal_m);

@@ -59,15 +59,15 @@ struct TraversabilityParams {
   // corridor bridge; `rescue mission --fitted-ramp-slopes`). Off by default: the small arena's
   // explorations do worse with it (README "Exploration").
   bool fitted_ramp_slopes = false;
-  // Inclined-ramp cells on level ground at the floor's height (within max_step_m of z = 0) are
-  // floor: the walkable cells within 3 cells either way, some on each of the four sides, lie in
+  // Inclined-ramp cells on level ground at the floor's height (at most max_step_m above z = 0)
+  // are floor: the walkable cells within 3 cells either way, some on each of the four sides, lie in
   // the cell's own voxel layer, all but level_ramp_outliers of them (noise). A ramp's 7 x 7
   // block spans two layers, with 3 in 7 of its cells or more off the centre's (a 15.8 deg
   // ramp's layers step every 0.36 m). The network labels patches of level floor inclined ramp
   // (the small arena: 316 of 1868 floor voxels in one exploration), and a ramp cell's rules
   // (moves along its slope only, none where it has no slope, no goal on it) boxed the robot in
   // among them. Not above the floor: a ramp's top layer is level too, and with goals there
-  // the robot turned at the east ramp's top and fell off its side (2 of 6 explorations).
+  // the robot tipped over at the east ramp's top (2 of 6 explorations on the floor box).
   bool level_ramps_are_floor = false;
   double level_ramp_outliers = 0.15;
   // Paths keep away from obstacles and drops: a move onto a cell nearer than clearance_cost_m
