@@ -93,7 +93,8 @@ void TraversabilityMap::smooth_noise() {
 }
 
 void TraversabilityMap::relabel_level_ramps() {
-  constexpr int kSpan = 3;
+  constexpr int kSpan = 3;     // the 7 x 7 block
+  constexpr int kPerSide = 3;  // at least, 2 or 3 cells off each way: filled on every side
   const double half_layer = 0.5 * spec_.resolution_m;
   std::vector<CellKind> kind = kind_;
   for (size_t i = 0; i < kind_.size(); ++i) {
@@ -109,7 +110,7 @@ void TraversabilityMap::relabel_level_ramps() {
         east += dx >= 2, west += dx <= -2, north += dy >= 2, south += dy <= -2;
       }
     }
-    if (std::min({east, west, north, south}) < kSpan ||
+    if (std::min({east, west, north, south}) < kPerSide ||
         off_layer > params_.level_ramp_outliers * walkable_cells) {
       continue;
     }

@@ -115,7 +115,7 @@ TEST(Frontiers, SmallAndIgnoredAndHiddenFrontiersAreLeftOut) {
 }
 
 TEST(Frontiers, GroundAssumedUnseenIsAFrontierLookedAtFromSeenGround) {
-  // 6 x 3 m of floor seen but for a disc of 0.6 m round the robot at (1.5, 1.5): the cells
+  // 6 x 3 m of floor seen but for a disc of 0.6 m round the robot at (1.55, 1.55): the cells
   // within 0.25 m of it driven on, the rest of the disc assumed floor (as round the start).
   const CellSpec spec = room_spec(60, 30);
   std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
