@@ -153,6 +153,18 @@ int main(int argc, char** argv) {
           "A frontier's score is its gain over (path + 1 m) to this power (FrontierParams)")
       ->check(CLI::Range(1.0, 4.0))
       ->capture_default_str();
+  mission_cmd
+      ->add_option("--path-clearance", mission.exploration.path_clearance_m,
+                   "Exploration paths keep this far from obstacles and drops where they can "
+                   "(m; 0: shortest paths; ExplorationOptions)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  mission_cmd
+      ->add_option(
+          "--replan-every", mission.exploration.replan_every_s,
+          "Simulated seconds between two map rebuilds while exploring (ExplorationOptions)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   mission_cmd->add_flag("--second-looks", mission.exploration.second_looks,
                         "Look again at a victim glimpsed too few times to report "
                         "(ExplorationOptions)");

@@ -42,6 +42,62 @@ nlohmann::json pose_json(const Transform& T) {
           {"yaw_deg", rad_to_deg(yaw_of(T))}};
 }
 
+// The report's `options`: every setting of the mission command that changes what the run does,
+// named as its flag (README "The report"), as the run used it (from the command line or a
+// scenario). Outputs only (pictures, video, window) are left out.
+nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_noise) {
+  const auto ratio = [](double r) {
+    return std::isfinite(r) ? nlohmann::json(r) : nlohmann::json("inf");
+  };
+  const auto model = [](const std::filesystem::path& p) {
+    return p.empty() ? nlohmann::json("shipped") : nlohmann::json(p.string());
+  };
+  const TraversabilityParams& t = o.topology.traversability;
+  return {{"max-time", o.max_sim_time_s},
+          {"explore", explore},
+          {"explore-budget", o.exploration.budget_s},
+          {"replan-every", o.exploration.replan_every_s},
+          {"path-clearance", o.exploration.path_clearance_m},
+          {"fitted-ramp-slopes", t.fitted_ramp_slopes},
+          {"level-ramps-are-floor", t.level_ramps_are_floor},
+          {"look-at-start", o.exploration.frontiers.assumed_is_frontier},
+          {"narrow-to-finish", o.exploration.narrow_to_finish},
+          {"frontier-path-power", o.exploration.frontiers.path_cost_power},
+          {"second-looks", o.exploration.second_looks},
+          {"locate-support", o.victims.locate.follow_support},
+          {"plane-floor", o.plane_floor},
+          {"steer-by-truth", o.steer_by_ground_truth},
+          {"no-depth-noise", !depth_noise},
+          {"map-by-truth", o.map_by_ground_truth},
+          {"height-anchor", o.height_anchor},
+          {"wall-match", o.wall_match},
+          {"resolution", o.map.resolution_m},
+          {"free-range", o.map.insert.free_range_m},
+          {"surface-margin", o.map.insert.surface_margin_m},
+          {"clear-radius", o.map.insert.clear_radius_voxels},
+          {"occupied-clear-radius", o.map.insert.occupied_clear_radius_voxels},
+          {"map-every", o.map.every_n_frames},
+          {"map-memory-mb", double(o.map.memory_budget_bytes) / (1024.0 * 1024.0)},
+          {"points-every", o.semantic.every_n_frames},
+          {"segment-every", o.semantic.segment_every_s},
+          {"segment-beside", o.semantic.background},
+          {"segment-growth", o.semantic.min_growth},
+          {"no-semantic", !o.semantic_map},
+          {"no-navigate", !o.navigate},
+          {"nav-from-route-end", !o.navigate_from_start},
+          {"all-free-edges", o.topology.graph.keep_all_free_edges},
+          {"cover-radius", o.topology.graph.floor_cover_radius_m},
+          {"detour-ratio", ratio(o.topology.graph.detour_ratio)},
+          {"robot-radius", t.robot_radius_m},
+          {"seg-model", model(o.semantic.model)},
+          {"no-victims", !o.victim_search},
+          {"det-model", model(o.victims.model)},
+          {"det-threshold", o.victims.min_score < 0 ? nlohmann::json("operating")
+                                                    : nlohmann::json(o.victims.min_score)},
+          {"det-every", o.victims.every_n_frames},
+          {"torch-threads", o.victims.threads}};
+}
+
 std::string hex(std::uint64_t value) {
   char buffer[17];
   std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
@@ -781,6 +837,7 @@ MissionResult run_mission(const MissionOptions& options) {
   r["final_pose"] = pose_json(T_true);
   r["steered_by"] = options.steer_by_ground_truth ? "ground_truth" : "odometry";
   r["floor_physics"] = options.plane_floor ? "plane" : "box";
+  r["options"] = options_json(options, explore, robot.camera.noise.enabled);
   r["depth_noise"] = robot.camera.noise.enabled;
   r["mapped_by"] = options.map_by_ground_truth ? "ground_truth" : "odometry";
   r["odometry"] = {
@@ -963,7 +1020,7 @@ const std::vector<std::string>& report_fields() {
       "sim_time_s",      "frames",       "frames_rendered",  "distance_m",
       "route_completed", "stop_reason",  "mapping_drive",    "mapping_odometry",
       "waypoints_reached", "waypoints",  "final_pose",       "steered_by",
-      "floor_physics",
+      "floor_physics",   "options",
       "depth_noise",     "mapped_by",    "odometry",         "rates_hz",
       "victims_in_view", "metric_map",   "semantic",         "victims",
       "topology",        "navigation",   "coverage",         "exploration",

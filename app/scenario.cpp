@@ -292,6 +292,22 @@ Scenario load_scenario(const std::filesystem::path& path) {
     }
     m.exploration.path_clearance_m =
         exploration.non_negative_or("path_clearance_m", m.exploration.path_clearance_m);
+    // The exploration's options, as the mission's flags of the same names.
+    TraversabilityParams& t = m.topology.traversability;
+    t.fitted_ramp_slopes = exploration.boolean_or("fitted_ramp_slopes", t.fitted_ramp_slopes);
+    t.level_ramps_are_floor =
+        exploration.boolean_or("level_ramps_are_floor", t.level_ramps_are_floor);
+    FrontierParams& f = m.exploration.frontiers;
+    f.assumed_is_frontier = exploration.boolean_or("look_at_start", f.assumed_is_frontier);
+    m.exploration.narrow_to_finish =
+        exploration.boolean_or("narrow_to_finish", m.exploration.narrow_to_finish);
+    m.exploration.second_looks = exploration.boolean_or("second_looks", m.exploration.second_looks);
+    if (exploration.has("frontier_path_power")) {
+      f.path_cost_power = exploration.number_or("frontier_path_power", f.path_cost_power);
+      if (!(f.path_cost_power >= 1.0 && f.path_cost_power <= 4.0)) {
+        exploration.fail("frontier_path_power", "expected a number from 1 to 4");
+      }
+    }
     exploration.finish();
   }
 

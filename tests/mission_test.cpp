@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -174,6 +175,32 @@ TEST(Mission, ReportIsWrittenAtomicallyIntoTheArenaFolder) {
                                        "metric_map_3d_100.png"),
             10000u);
   std::filesystem::remove_all(options.out_dir);
+}
+
+TEST(Mission, TheReportRecordsTheOptionsItRanWith) {
+  MissionOptions options = small_mission();
+  options.max_sim_time_s = 1.0;
+  options.navigate = false;
+  options.plane_floor = true;
+  options.wall_match = true;
+  options.topology.traversability.level_ramps_are_floor = true;
+  options.exploration.frontiers.path_cost_power = 2.0;
+  options.depth_noise = false;
+  options.topology.graph.detour_ratio = std::numeric_limits<double>::infinity();
+  const nlohmann::json o = run_mission(options).report["options"];
+  EXPECT_EQ(o["plane-floor"], true) << o.dump(2);
+  EXPECT_EQ(o["wall-match"], true);
+  EXPECT_EQ(o["height-anchor"], false);
+  EXPECT_EQ(o["level-ramps-are-floor"], true);
+  EXPECT_EQ(o["look-at-start"], false);
+  EXPECT_DOUBLE_EQ(o["frontier-path-power"].get<double>(), 2.0);
+  EXPECT_EQ(o["no-depth-noise"], true);
+  EXPECT_EQ(o["no-semantic"], true);  // small_mission() leaves the semantic map out
+  EXPECT_EQ(o["no-navigate"], true);
+  EXPECT_EQ(o["explore"], false);  // the arena has a route
+  EXPECT_EQ(o["seg-model"], "shipped");
+  EXPECT_EQ(o["det-threshold"], "operating");
+  EXPECT_EQ(o["detour-ratio"], "inf");  // as --detour-ratio takes it (JSON has no infinity)
 }
 
 TEST(Mission, ARobotThatLeavesTheArenaStopsAndSaysSo) {

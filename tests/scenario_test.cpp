@@ -68,6 +68,8 @@ sensing:
 rates: {metric_map: 15, victim_detector: 10, semantic_points: 30, segmentation_passes: 1}
 modules: {navigate: false}
 localization: {wall_match: true}
+exploration: {level_ramps_are_floor: true, look_at_start: true, frontier_path_power: 2,
+              narrow_to_finish: true}
 expect:
   - route_completed == true
 )"));
@@ -88,6 +90,13 @@ expect:
   EXPECT_TRUE(s.mission.victim_search);
   EXPECT_TRUE(s.mission.wall_match);
   EXPECT_FALSE(s.mission.height_anchor);
+  EXPECT_TRUE(s.mission.explore);
+  EXPECT_TRUE(s.mission.topology.traversability.level_ramps_are_floor);
+  EXPECT_FALSE(s.mission.topology.traversability.fitted_ramp_slopes);
+  EXPECT_TRUE(s.mission.exploration.frontiers.assumed_is_frontier);
+  EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.path_cost_power, 2.0);
+  EXPECT_TRUE(s.mission.exploration.narrow_to_finish);
+  EXPECT_FALSE(s.mission.exploration.second_looks);
 }
 
 TEST_F(ScenarioFiles, BadFilesAreRefusedWithTheLineAndField) {
@@ -111,6 +120,10 @@ TEST_F(ScenarioFiles, BadFilesAreRefusedWithTheLineAndField) {
        "localization.wall_matcher: unknown field"},
       {"localization: {height_anchor: 2}\nexpect: [route_completed == true]\n",
        "localization.height_anchor:"},
+      {"exploration: {frontier_path_power: 5}\nexpect: [route_completed == true]\n",
+       "exploration.frontier_path_power: expected a number from 1 to 4"},
+      {"exploration: {look_at_start: yes please}\nexpect: [route_completed == true]\n",
+       "exploration.look_at_start:"},
       {"seed: 1\n", "missing required field 'expect'"},
       {"expect: []\n", "expect: expected a list of expectations"},
   };
