@@ -23,6 +23,10 @@ bool in_sight(const TraversabilityMap& map, const Eigen::Vector2d& a_m,
 
 }  // namespace
 
+// A frontier cell of the map's assumed ground (FrontierParams::assumed_is_frontier); 1: one at
+// the unknown's edge, 2: clustered.
+constexpr std::uint8_t kAssumedFrontier = 3;
+
 std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
                                             const FrontierParams& params,
                                             const std::vector<std::uint8_t>* ignore) {
@@ -34,7 +38,7 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
       const size_t i = map.index({x, y});
       if (!walkable(map.kind(i)) || (ignore && (*ignore)[i])) continue;
       if (params.assumed_is_frontier && map.assumed(i)) {
-        frontier[i] = 1;
+        frontier[i] = kAssumedFrontier;
         continue;
       }
       static const int kSides[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
@@ -50,7 +54,14 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
   std::vector<FrontierCluster> clusters;
   std::vector<size_t> stack;
   for (size_t start = 0; start < frontier.size(); ++start) {
-    if (frontier[start] != 1) continue;
+    // Assumed ground and the edge of the unknown make clusters of their own: one cluster of
+    // both, looked at from the assumed side and given up, took the unknown's edge with it. The
+    // generated arena 3004 (session 24, seeds 1-4, on the plane floor with the wall matcher,
+    // the height anchor and the level-ramp rule): all four explorations ended `explored` with
+    // 0.70-0.73 of the floor and 2-3 of its 4 victims, its south half unseen; apart, 0.75-0.90
+    // and 4 of 4 each.
+    const std::uint8_t type = frontier[start];
+    if (type != 1 && type != kAssumedFrontier) continue;
     FrontierCluster cluster;
     frontier[start] = 2;
     stack.assign(1, start);
@@ -64,7 +75,7 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
-          if (!map.contains(q) || frontier[map.index(q)] != 1) continue;
+          if (!map.contains(q) || frontier[map.index(q)] != type) continue;
           frontier[map.index(q)] = 2;
           stack.push_back(map.index(q));
         }

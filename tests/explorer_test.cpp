@@ -23,9 +23,12 @@ CellSpec room_spec(int nx, int ny) {
   return spec;
 }
 
+// The rooms here are level, their ramps too (labels, not heights): the level-ramp rule, which
+// would take them for floor, is off.
 TraversabilityMap map_of(const CellSpec& spec, const std::vector<CellKind>& kind) {
-  return TraversabilityMap(spec, kind, std::vector<float>(spec.cell_count(), 0.0f),
-                           TraversabilityParams{});
+  TraversabilityParams params;
+  params.level_ramps_are_floor = false;
+  return TraversabilityMap(spec, kind, std::vector<float>(spec.cell_count(), 0.0f), params);
 }
 
 TEST(Frontiers, TheEdgeOfTheSeenFloorIsOneClusterWithAGoalInView) {
@@ -131,8 +134,9 @@ TEST(Frontiers, GroundAssumedUnseenIsAFrontierLookedAtFromSeenGround) {
   map.mark_driven({{robot.x(), robot.y(), 0.0}}, 0.25);
   map.assume_floor(round, 0.0);
   map.update_margins();
-  EXPECT_TRUE(find_frontiers(map, FrontierParams{}).empty());  // nothing unknown is left
   FrontierParams params;
+  params.assumed_is_frontier = false;
+  EXPECT_TRUE(find_frontiers(map, params).empty());  // nothing unknown is left
   params.assumed_is_frontier = true;
   std::vector<FrontierCluster> clusters = find_frontiers(map, params);
   ASSERT_EQ(clusters.size(), 1u);
@@ -148,6 +152,40 @@ TEST(Frontiers, GroundAssumedUnseenIsAFrontierLookedAtFromSeenGround) {
   EXPECT_GT((map.centre_of(clusters[0].goal_cell) - robot).norm(), 0.6);
   EXPECT_GE((map.centre_of(clusters[0].goal_cell) - clusters[0].look_at_m).norm(),
             FrontierParams{}.view_min_m - 1e-9);
+}
+
+TEST(Frontiers, AssumedGroundAndTheUnknownsEdgeAreClusteredApart) {
+  // The same disc of assumed ground, now beside unknown space: the cells x > 2.0 m unknown,
+  // the disc reaching to x = 2.15. The edge of the unknown and the assumed disc meet, but each
+  // is a cluster of its own (a cluster given up is given up whole): the disc, and the edge
+  // north and south of it.
+  const CellSpec spec = room_spec(60, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  const Eigen::Vector2d robot(1.55, 1.55);
+  std::vector<size_t> round;
+  for (size_t i = 0; i < kind.size(); ++i) {
+    const Eigen::Vector2d c(0.1 * double(i % 60) + 0.05, 0.1 * double(i / 60) + 0.05);
+    if (c.x() > 2.0) kind[i] = CellKind::unknown;
+    if ((c - robot).norm() > 0.6) continue;
+    kind[i] = CellKind::unknown;
+    round.push_back(i);
+  }
+  TraversabilityMap map = map_of(spec, kind);
+  map.mark_driven({{robot.x(), robot.y(), 0.0}}, 0.25);
+  map.assume_floor(round, 0.0);
+  map.update_margins();
+  FrontierParams params;
+  params.assumed_is_frontier = true;
+  const std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+  ASSERT_EQ(clusters.size(), 3u);
+  size_t of_the_disc = 0;
+  for (const FrontierCluster& f : clusters) {
+    size_t assumed = 0;
+    for (const size_t i : f.cells) assumed += map.assumed(i);
+    EXPECT_TRUE(assumed == 0 || assumed == f.cells.size()) << assumed << " of " << f.cells.size();
+    of_the_disc += assumed > 0;
+  }
+  EXPECT_EQ(of_the_disc, 1u);
 }
 
 // A room with a wall stub; a unicycle robot; a camera that reveals the true cells between 0.8
