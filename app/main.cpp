@@ -138,10 +138,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   mission_cmd->add_flag("--fitted-ramp-slopes", mission.topology.traversability.fitted_ramp_slopes,
                         "Ramps' slopes from a plane fitted to their cells (TraversabilityParams)");
-  mission_cmd->add_flag("--level-ramps-are-floor",
+  mission_cmd->add_flag("--level-ramps-are-floor,!--no-level-ramps-are-floor",
                         mission.topology.traversability.level_ramps_are_floor,
-                        "Ramp cells on level ground are floor (TraversabilityParams)");
-  mission_cmd->add_flag("--look-at-start", mission.exploration.frontiers.assumed_is_frontier,
+                        "Ramp cells on level ground at the floor's height are floor "
+                        "(TraversabilityParams)");
+  mission_cmd->add_flag("--look-at-start,!--no-look-at-start",
+                        mission.exploration.frontiers.assumed_is_frontier,
                         "The ground round the start the camera has not seen is a frontier too "
                         "(FrontierParams)");
   mission_cmd->add_flag("--narrow-to-finish", mission.exploration.narrow_to_finish,
@@ -170,9 +172,10 @@ int main(int argc, char** argv) {
                         "(ExplorationOptions)");
   mission_cmd->add_flag("--locate-support", mission.victims.locate.follow_support,
                         "Victims placed without the surface they are seen over (LocateOptions)");
-  mission_cmd->add_flag("--plane-floor", mission.plane_floor,
-                        "The floor as a plane in the physics, not a box: no slide when turning "
-                        "in place away from the arena's centre (SimulationOptions)");
+  mission_cmd->add_flag(
+      "--plane-floor,!--box-floor", mission.plane_floor,
+      "The floor as a plane in the physics; --box-floor (the default): a box, on which a turn in "
+      "place away from the arena's centre slides (SimulationOptions)");
   mission_cmd->add_flag("--steer-by-truth", mission.steer_by_ground_truth,
                         "Steer by the true pose instead of wheel odometry");
   bool no_depth_noise = false;
@@ -180,10 +183,10 @@ int main(int argc, char** argv) {
   mission_cmd->add_flag("--no-depth-noise", no_depth_noise, "Exact depth (no sensor noise)");
   mission_cmd->add_flag("--map-by-truth", mission.map_by_ground_truth,
                         "Build the metric map from the true camera pose instead of odometry");
-  mission_cmd->add_flag("--height-anchor", mission.height_anchor,
+  mission_cmd->add_flag("--height-anchor,!--no-height-anchor", mission.height_anchor,
                         "Correct the odometry's height against the ground seen before "
                         "(HeightAnchor)");
-  mission_cmd->add_flag("--wall-match", mission.wall_match,
+  mission_cmd->add_flag("--wall-match,!--no-wall-match", mission.wall_match,
                         "Correct the odometry's x, y and heading against the walls seen before "
                         "(WallMatcher)");
   mission_cmd->add_option("--resolution", mission.map.resolution_m, "Metric map voxel size (m)")
@@ -480,15 +483,21 @@ int main(int argc, char** argv) {
       ->expected(4);
   trav_cmd->add_option("--at", trav_from, "Reachability from x y (m; default: the track's end)")
       ->expected(2);
-  trav_cmd->add_flag("--fitted-ramp-slopes", trav_options.params.fitted_ramp_slopes,
-                     "Ramps' slopes from a plane fitted to their cells (TraversabilityParams)");
-  trav_cmd->add_flag("--level-ramps-are-floor", trav_options.params.level_ramps_are_floor,
-                     "Ramp cells on level ground are floor (TraversabilityParams)");
-  trav_cmd
-      ->add_option("--robot-radius", trav_options.params.robot_radius_m,
-                   "Obstacles and drops are inflated by this (m)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  // Each rule not given here is the run's own (its report's options).
+  CLI::Option* trav_fitted = trav_cmd->add_flag(
+      "--fitted-ramp-slopes,!--no-fitted-ramp-slopes", trav_options.params.fitted_ramp_slopes,
+      "Ramps' slopes from a plane fitted to their cells (default: as the run had it; "
+      "TraversabilityParams)");
+  CLI::Option* trav_level = trav_cmd->add_flag(
+      "--level-ramps-are-floor,!--no-level-ramps-are-floor",
+      trav_options.params.level_ramps_are_floor,
+      "Ramp cells on level ground at the floor's height are floor (default: as the run had it; "
+      "TraversabilityParams)");
+  CLI::Option* trav_radius =
+      trav_cmd
+          ->add_option("--robot-radius", trav_options.params.robot_radius_m,
+                       "Obstacles and drops are inflated by this (m; default: as the run had it)")
+          ->check(CLI::PositiveNumber);
   bool trav_no_victims = false;
   trav_cmd->add_flag("--no-victims", trav_no_victims,
                      "Leave the found victims out (the explorer marks them as obstacles)");
@@ -611,6 +620,9 @@ int main(int argc, char** argv) {
         trav_options.region_m = {trav_region[0], trav_region[1], trav_region[2], trav_region[3]};
       if (trav_from.size() == 2) trav_options.from_m = Eigen::Vector2d(trav_from[0], trav_from[1]);
       trav_options.with_victims = !trav_no_victims;
+      trav_options.fitted_ramp_slopes_given = trav_fitted->count() > 0;
+      trav_options.level_ramps_given = trav_level->count() > 0;
+      trav_options.robot_radius_given = trav_radius->count() > 0;
       return run_traversability_command(trav_options);
     }
     if (*topo_cmd) {

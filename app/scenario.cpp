@@ -193,7 +193,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
   m.max_sim_time_s = top.non_negative_or("max_sim_time_s", 0.0);
   m.map_by_ground_truth = top.boolean_or("map_by_ground_truth", false);
   m.steer_by_ground_truth = top.boolean_or("steer_by_ground_truth", false);
-  m.plane_floor = top.boolean_or("plane_floor", false);
+  m.plane_floor = top.boolean_or("plane_floor", m.plane_floor);
 
   if (top.has("route")) {
     const YAML::Node route = top.node("route");

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 
 #include "app/explorer.hpp"
 #include "app/topology_cmd.hpp"
@@ -34,11 +37,38 @@ char kind_letter(CellKind k) {
 int run_traversability_command(const TraversabilityCommandOptions& options) {
   SavedMaps saved;
   std::vector<Eigen::Vector2d> victims;
+  TraversabilityParams params = options.params;
+  // As the mission's explorer builds it (app/mission.cpp), but for the start's assumed floor.
+  ExplorationOptions exploration;
+  std::string rules = "the defaults";
   try {
     saved = load_saved_maps(options.from);
+    const std::filesystem::path report_path = options.from / "report.json";
+    // The report is needed for the victims; without them a folder without one takes the defaults.
+    const nlohmann::json report = options.with_victims || std::filesystem::exists(report_path)
+                                      ? read_json_file(report_path)
+                                      : nlohmann::json::object();
+    if (report.contains("options") && report["options"].is_object()) {
+      const nlohmann::json& o = report["options"];
+      const auto field = [&](const char* key, const auto& fallback) {
+        using T = std::decay_t<decltype(fallback)>;
+        const nlohmann::json& v = o.value(key, nlohmann::json());
+        if (std::is_same_v<T, bool> ? !v.is_boolean() : !v.is_number()) {
+          throw std::runtime_error(
+              report_path.string() + ": field options." + key +
+              (std::is_same_v<T, bool> ? ": expected true or false" : ": expected a number"));
+        }
+        return v.get<T>();
+      };
+      if (!options.fitted_ramp_slopes_given)
+        params.fitted_ramp_slopes = field("fitted-ramp-slopes", false);
+      if (!options.level_ramps_given)
+        params.level_ramps_are_floor = field("level-ramps-are-floor", false);
+      if (!options.robot_radius_given) params.robot_radius_m = field("robot-radius", 0.0);
+      exploration.path_clearance_m = field("path-clearance", 0.0);
+      rules = "the run's own (report.json options)";
+    }
     if (options.with_victims) {
-      const std::filesystem::path report_path = options.from / "report.json";
-      const nlohmann::json report = read_json_file(report_path);
       if (report.contains("victims") && report["victims"].is_object() &&
           report["victims"].contains("list")) {
         for (const nlohmann::json& v : report["victims"]["list"]) {
@@ -58,10 +88,8 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
   const OccupancyGrid& grid = *saved.grid;
   std::vector<std::uint8_t> classes = saved.classes;
   fill_unclassified(grid, classes);
-  // As the mission's explorer builds it (app/mission.cpp), but for the start's assumed floor.
-  const ExplorationOptions exploration;
-  TraversabilityMap map = TraversabilityMap::from_maps(
-      grid, classes, explorer_traversability(options.params, exploration));
+  TraversabilityMap map =
+      TraversabilityMap::from_maps(grid, classes, explorer_traversability(params, exploration));
   map.mark_driven(saved.track, options.track_radius_m);
   mark_found_victims(map, victims, exploration);
   map.update_margins();
@@ -126,6 +154,12 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
   const double cell_m2 = spec.resolution_m * spec.resolution_m;
   std::printf("region: %.1f m^2 free, %.1f m^2 of it reached; %zu victims marked\n",
               cell_m2 * double(free_cells), cell_m2 * double(reached), victims.size());
+  std::printf(
+      "rules: %s but as given: fitted ramp slopes %s, level ramps are floor %s, robot radius "
+      "%.2f m, path clearance %.2f m\n",
+      rules.c_str(), params.fitted_ramp_slopes ? "on" : "off",
+      params.level_ramps_are_floor ? "on" : "off", params.robot_radius_m,
+      exploration.path_clearance_m);
   return 0;
 }
 

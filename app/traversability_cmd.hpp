@@ -20,7 +20,11 @@ struct TraversabilityCommandOptions {
   std::optional<std::array<double, 4>> region_m;
   // Reachability from here; empty: from where the track ends.
   std::optional<Eigen::Vector2d> from_m;
-  TraversabilityParams params;   // the explorer's rules are set on top (level wheels, ramp sides)
+  TraversabilityParams params;  // the explorer's rules are set on top (level wheels, ramp sides)
+  // Which of params' rules the command line gave; the others are the run's own, from the
+  // report's `options` (fitted-ramp-slopes, level-ramps-are-floor, robot-radius,
+  // path-clearance), or params' when the report has none (one written before session 24).
+  bool fitted_ramp_slopes_given = false, level_ramps_given = false, robot_radius_given = false;
   bool with_victims = true;      // the found victims (report.json) as the explorer's obstacles
   double track_radius_m = 0.25;  // TopologyOptions::track_radius_m
 };

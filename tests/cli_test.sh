@@ -48,7 +48,7 @@ grep -q -- "--explore: exploration plans on the metric and semantic maps" "$work
 # An exploration stopped by --max-time still draws the explorer's map: a PNG as wide against
 # its height as the 6 x 4 m arena.
 expect_exit 3 "an exploration stopped by --max-time" "$rescue" mission --explore --max-time 20 \
-  --out "$work/explore"
+  --no-level-ramps-are-floor --out "$work/explore"
 [[ $(field "$work/explore/small_6x4/report.json" "['stop_reason']") == timed_out ]] ||
   fail "exploration stop: $(field "$work/explore/small_6x4/report.json" "['stop_reason']")"
 python3 - "$work/explore/small_6x4/exploration_map.png" <<'PY' || fail "exploration_map.png"
@@ -58,6 +58,13 @@ assert head[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
 w, h = struct.unpack(">II", head[16:24])
 assert h > 0 and abs(w / h - 1.5) < 0.1, (w, h)
 PY
+# `rescue traversability` rebuilds that map with the run's own rules unless told otherwise.
+expect_exit 0 "traversability of the exploration" "$rescue" traversability "$work/explore/small_6x4"
+grep -q "rules: the run's own (report.json options) but as given: fitted ramp slopes off, level ramps are floor off" \
+  "$work/stdout" || fail "traversability rules: $(tail -2 "$work/stdout")"
+expect_exit 0 "traversability with a rule given" "$rescue" traversability "$work/explore/small_6x4" \
+  --level-ramps-are-floor
+grep -q "level ramps are floor on" "$work/stdout" || fail "traversability rule: $(tail -1 "$work/stdout")"
 
 expect_exit 2 "a missing segmentation weights file" "$rescue" mission --seg-model "$work/none.pt" --out "$work/out"
 grep -q "none.pt: no such weights file" "$work/stderr" || fail "weights error: $(cat "$work/stderr")"

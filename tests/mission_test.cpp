@@ -110,6 +110,8 @@ TEST(Mission, TheWallsSeenBeforeHoldAGyroThatDrifts) {
   options.navigate = false;
   options.victim_search = false;
   options.steer_by_ground_truth = true;  // the same drive with or without the matcher
+  options.height_anchor = false;
+  options.wall_match = false;
   const MissionResult plain = run_mission(options);
   options.wall_match = true;
   const MissionResult matched = run_mission(options);

@@ -507,6 +507,7 @@ TEST(Traversability, LevelGroundLabelledRampIsFloorAndARampStaysARamp) {
   TraversabilityParams params;
   params.level_wheels_on_paths = true;
   params.ramp_sides_are_drops = true;
+  params.level_ramps_are_floor = false;
   const TraversabilityMap labels(spec, kind, z, params);
   params.level_ramps_are_floor = true;
   const TraversabilityMap level(spec, kind, z, params);
@@ -752,7 +753,8 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
   std::istringstream out(::testing::internal::GetCapturedStdout());
   std::vector<std::string> rows;
   for (std::string line; std::getline(out, line);) rows.push_back(line);
-  ASSERT_EQ(rows.size(), 1u + 2u + 50u + 1u);  // legend, 2 label rows, 50 cell rows, areas
+  // Legend, 2 label rows, 50 cell rows, areas, rules.
+  ASSERT_EQ(rows.size(), 1u + 2u + 50u + 1u + 1u);
   // A cell's character: row 3 is y 4.95 (north first), column 7 + x index.
   const auto at = [&](double x, double y) {
     return rows[size_t(3 + int((5.0 - y) / 0.1))][size_t(7 + int(x / 0.1))];
@@ -762,7 +764,36 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
   // The 1.2 m flat ramp: no ramp reaches it, its inside free but not reached.
   EXPECT_EQ(at(1.65, 3.75), 'p');
   EXPECT_EQ(at(4.45, 0.75), 'F');  // 0.15 m from the flat ramp's side: the margin blocks it
-  EXPECT_NE(rows.back().find("m^2 free"), std::string::npos);
+  EXPECT_NE(rows[rows.size() - 2].find("m^2 free"), std::string::npos);
+  // A report written before its `options` record: the defaults.
+  EXPECT_EQ(rows.back().rfind("rules: the defaults but as given:", 0), 0u) << rows.back();
+  // The run's own rules, from its report; a rule given on the command line wins.
+  std::ofstream(dir / "report.json")
+      << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
+         R"( "level-ramps-are-floor": false, "robot-radius": 0.28, "path-clearance": 0.3}})";
+  const auto rules = [&](const TraversabilityCommandOptions& o) {
+    ::testing::internal::CaptureStdout();
+    const int status = run_traversability_command(o);
+    const std::string text = ::testing::internal::GetCapturedStdout();
+    return std::make_pair(status, text.substr(text.rfind("rules:")));
+  };
+  EXPECT_EQ(rules(options),
+            std::make_pair(0, std::string("rules: the run's own (report.json options) but as "
+                                          "given: fitted ramp slopes on, level ramps are floor "
+                                          "off, robot radius 0.28 m, path clearance 0.30 m\n")));
+  TraversabilityCommandOptions given = options;
+  given.params.level_ramps_are_floor = true;
+  given.level_ramps_given = true;
+  EXPECT_NE(rules(given).second.find("level ramps are floor on"), std::string::npos);
+  // A field of the wrong type is named.
+  std::ofstream(dir / "report.json")
+      << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
+         R"( "level-ramps-are-floor": false, "robot-radius": "wide", "path-clearance": 0.3}})";
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(run_traversability_command(options), 2);
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find(
+                "report.json: field options.robot-radius: expected a number"),
+            std::string::npos);
 }
 
 TEST(Topology, ClassesFileRoundTripsAndRefusesAForeignOrShortOne) {
