@@ -117,23 +117,31 @@ TEST(Frontiers, SmallAndIgnoredAndHiddenFrontiersAreLeftOut) {
   EXPECT_EQ(clusters[0].score, 0.0);
 }
 
-TEST(Frontiers, GroundAssumedUnseenIsAFrontierLookedAtFromSeenGround) {
-  // 6 x 3 m of floor seen but for a disc of 0.6 m round the robot at (1.55, 1.55): the cells
-  // within 0.25 m of it driven on, the rest of the disc assumed floor (as round the start).
+// 6 x 3 m of floor seen but for a disc of 0.6 m round the robot at (1.55, 1.55), and past
+// x = unknown_from_m: the disc's cells within 0.25 m of the robot driven on, the rest assumed
+// floor (as round the start).
+const Eigen::Vector2d kDiscRobot(1.55, 1.55);
+TraversabilityMap room_with_assumed_disc(double unknown_from_m) {
   const CellSpec spec = room_spec(60, 30);
   std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
-  const Eigen::Vector2d robot(1.55, 1.55);
   std::vector<size_t> round;
   for (size_t i = 0; i < kind.size(); ++i) {
     const Eigen::Vector2d c(0.1 * double(i % 60) + 0.05, 0.1 * double(i / 60) + 0.05);
-    if ((c - robot).norm() > 0.6) continue;
+    if (c.x() > unknown_from_m) kind[i] = CellKind::unknown;
+    if ((c - kDiscRobot).norm() > 0.6) continue;
     kind[i] = CellKind::unknown;
     round.push_back(i);
   }
   TraversabilityMap map = map_of(spec, kind);
-  map.mark_driven({{robot.x(), robot.y(), 0.0}}, 0.25);
+  map.mark_driven({{kDiscRobot.x(), kDiscRobot.y(), 0.0}}, 0.25);
   map.assume_floor(round, 0.0);
   map.update_margins();
+  return map;
+}
+
+TEST(Frontiers, GroundAssumedUnseenIsAFrontierLookedAtFromSeenGround) {
+  const TraversabilityMap map = room_with_assumed_disc(std::numeric_limits<double>::infinity());
+  const Eigen::Vector2d& robot = kDiscRobot;
   FrontierParams params;
   params.assumed_is_frontier = false;
   EXPECT_TRUE(find_frontiers(map, params).empty());  // nothing unknown is left
@@ -159,21 +167,7 @@ TEST(Frontiers, AssumedGroundAndTheUnknownsEdgeAreClusteredApart) {
   // the disc reaching to x = 2.15. The edge of the unknown and the assumed disc meet, but each
   // is a cluster of its own (a cluster given up is given up whole): the disc, and the edge
   // north and south of it.
-  const CellSpec spec = room_spec(60, 30);
-  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
-  const Eigen::Vector2d robot(1.55, 1.55);
-  std::vector<size_t> round;
-  for (size_t i = 0; i < kind.size(); ++i) {
-    const Eigen::Vector2d c(0.1 * double(i % 60) + 0.05, 0.1 * double(i / 60) + 0.05);
-    if (c.x() > 2.0) kind[i] = CellKind::unknown;
-    if ((c - robot).norm() > 0.6) continue;
-    kind[i] = CellKind::unknown;
-    round.push_back(i);
-  }
-  TraversabilityMap map = map_of(spec, kind);
-  map.mark_driven({{robot.x(), robot.y(), 0.0}}, 0.25);
-  map.assume_floor(round, 0.0);
-  map.update_margins();
+  const TraversabilityMap map = room_with_assumed_disc(2.0);
   FrontierParams params;
   params.assumed_is_frontier = true;
   const std::vector<FrontierCluster> clusters = find_frontiers(map, params);
