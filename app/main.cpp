@@ -140,12 +140,12 @@ int main(int argc, char** argv) {
                         "Ramps' slopes from a plane fitted to their cells (TraversabilityParams)");
   mission_cmd->add_flag("--level-ramps-are-floor,!--no-level-ramps-are-floor",
                         mission.topology.traversability.level_ramps_are_floor,
-                        "Ramp cells on level ground at the floor's height are floor "
-                        "(TraversabilityParams)");
+                        "Ramp cells on level ground at the floor's height are floor (default; "
+                        "TraversabilityParams)");
   mission_cmd->add_flag("--look-at-start,!--no-look-at-start",
                         mission.exploration.frontiers.assumed_is_frontier,
                         "The ground round the start the camera has not seen is a frontier too "
-                        "(FrontierParams)");
+                        "(default; FrontierParams)");
   mission_cmd->add_flag("--narrow-to-finish", mission.exploration.narrow_to_finish,
                         "With no frontier left in reach, plan to one the body's margins reach "
                         "(ExplorationOptions)");
@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
                         "Victims placed without the surface they are seen over (LocateOptions)");
   mission_cmd->add_flag(
       "--plane-floor,!--box-floor", mission.plane_floor,
-      "The floor as a plane in the physics; --box-floor (the default): a box, on which a turn in "
+      "The floor as a plane in the physics (default); --box-floor: a box, on which a turn in "
       "place away from the arena's centre slides (SimulationOptions)");
   mission_cmd->add_flag("--steer-by-truth", mission.steer_by_ground_truth,
                         "Steer by the true pose instead of wheel odometry");
@@ -185,10 +185,10 @@ int main(int argc, char** argv) {
                         "Build the metric map from the true camera pose instead of odometry");
   mission_cmd->add_flag("--height-anchor,!--no-height-anchor", mission.height_anchor,
                         "Correct the odometry's height against the ground seen before "
-                        "(HeightAnchor)");
+                        "(default; HeightAnchor)");
   mission_cmd->add_flag("--wall-match,!--no-wall-match", mission.wall_match,
                         "Correct the odometry's x, y and heading against the walls seen before "
-                        "(WallMatcher)");
+                        "(default; WallMatcher)");
   mission_cmd->add_option("--resolution", mission.map.resolution_m, "Metric map voxel size (m)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

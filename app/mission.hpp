@@ -32,7 +32,11 @@ struct MissionOptions {
   FaultOptions faults;          // injected faults (scenario `faults`)
   double max_sim_time_s = 0.0;  // 0: the route's own time budget
   bool steer_by_ground_truth = false;
-  bool plane_floor = false;  // SimulationOptions::plane_floor
+  // SimulationOptions::plane_floor. On by default since session 24, with the localization and
+  // the level-ramp and look-at-start rules: the small arena's exploration met both targets in
+  // 10 of 12 seeds with them, 8 of 12 without (README "Exploration"). The dataset commands keep
+  // the box, so that the shipped networks' data reproduce.
+  bool plane_floor = true;
   // Explore instead of driving the arena's route (an arena without a route always explores):
   // frontiers on the maps as they grow (app/explorer.hpp). Needs the semantic map.
   bool explore = false;
@@ -42,18 +46,13 @@ struct MissionOptions {
   bool map_by_ground_truth = false;  // map from the true camera pose instead of odometry
   // Localization while mapping, on the frames inserted into the metric map: the odometry's
   // x, y and heading corrected against the walls seen before (WallMatcher), its height against
-  // the ground seen before while the robot stands level (HeightAnchor). Both off by default.
-  // Measured on the small arena's exploration, seeds 1-12 (README "Exploration"): with both,
-  // all 12 meet both targets (>= 95 % of the floor, every victim), 11 end explored, 10 reach
-  // the goal (without: 8 meet both, 6 explored, 5 reach the goal); but the large arena's
-  // exploration does no better with them (seed 1: 0.29 against 0.36; seed 2: 0.28 against
-  // 0.28), nor the generated one's (seeds 1-4). The height anchor alone
-  // cut the height error but moved no target, and with it the small route mission (seed 1)
-  // navigated a path 1.87x the shortest (1.05 without; 1.09 both since the detours).
-  bool wall_match = false;
+  // the ground seen before while the robot stands level (HeightAnchor). Both on by default since
+  // session 24 (`--no-wall-match`, `--no-height-anchor`: off); measured with the options above
+  // in README "Exploration".
+  bool wall_match = true;
   WallMatchParams walls;
   double wall_match_gain = 0.5;  // share of the matched correction applied per frame
-  bool height_anchor = false;
+  bool height_anchor = true;
   HeightAnchorParams anchor;
   double anchor_gain = 0.2;       // share of the measured offset corrected per frame
   double anchor_level_deg = 2.0;  // level: pitch and roll within this

@@ -64,8 +64,8 @@ struct SimulationOptions {
   // Which pose the route follower steers by: wheel odometry (as the real robot) or the truth.
   bool steer_by_ground_truth = false;
   // The floor as a plane in the physics, not a box (add_arena_bodies): a turn in place then
-  // leaves the chassis where it was. Off by default: it moves every run, and the small arena's
-  // exploration did worse on it in a first sweep (README "Exploration").
+  // leaves the chassis where it was. Off here (the dataset commands: their frames stay those the
+  // shipped networks were trained on); a mission's default is the plane (MissionOptions).
   bool plane_floor = false;
 };
 

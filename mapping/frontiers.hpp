@@ -30,9 +30,9 @@ struct FrontierParams {
   // Ground the map takes for floor unseen (TraversabilityMap::assumed: round the start, which
   // the camera's blind range hides) is frontier too, looked at from seen ground: the coverage
   // counts it unseen, and three of six explorations of the small arena on a plane floor ended
-  // with the start's corner never seen (88-113 cells of the reachable floor unknown). Off by
-  // default (`rescue mission --look-at-start`): see README "Exploration".
-  bool assumed_is_frontier = false;
+  // with the start's corner never seen (88-113 cells of the reachable floor unknown). On by
+  // default since session 24 (`rescue mission --no-look-at-start`: off): README "Exploration".
+  bool assumed_is_frontier = true;
 };
 
 struct FrontierCluster {

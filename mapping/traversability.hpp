@@ -67,8 +67,9 @@ struct TraversabilityParams {
   // (the small arena: 316 of 1868 floor voxels in one exploration), and a ramp cell's rules
   // (moves along its slope only, none where it has no slope, no goal on it) boxed the robot in
   // among them. Not above the floor: a ramp's top layer is level too, and with goals there
-  // the robot tipped over at the east ramp's top (2 of 6 explorations on the floor box).
-  bool level_ramps_are_floor = false;
+  // the robot tipped over at the east ramp's top (2 of 6 explorations on the floor box). On by
+  // default since session 24 (`rescue mission --no-level-ramps-are-floor`: off).
+  bool level_ramps_are_floor = true;
   double level_ramp_outliers = 0.15;
   // Paths keep away from obstacles and drops: a move onto a cell nearer than clearance_cost_m
   // to one costs its length times 1 + clearance_cost_weight * (1 - distance / clearance_cost_m)

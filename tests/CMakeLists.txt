@@ -73,7 +73,7 @@ foreach(scenario assets/scenarios/small_6x4 assets/scenarios/small_noisy_sensing
                  assets/scenarios/fault_depth_noise_2x assets/scenarios/fault_dropped_frames
                  assets/scenarios/fault_odometry_drift assets/scenarios/fault_stuck_wheel
                  assets/scenarios/fault_victim_glimpse assets/scenarios/explore_small_6x4
-                 assets/scenarios/explore_small_6x4_localized
+                 assets/scenarios/explore_small_6x4_box
                  tests/exploration/explore_enclosed_start tests/exploration/explore_weak_motors)
   get_filename_component(name ${scenario} NAME)
   add_test(NAME scenario_${name}

@@ -442,6 +442,10 @@ TEST(Explorer, BoxedInByTheMarginsItPlansWithTheBodysOwn) {
     for (int x = 5; x <= 10; ++x) world.truth[size_t(14) * 60 + size_t(x)] = CellKind::floor;
     ExplorationOptions options;
     options.narrow_escape = narrow_escape;
+    // The start's ground as frontier too (the default) puts looks at it between the boxed
+    // robot's give-ups, and it then ends `explored` (what it can reach, the box, is): off
+    // here, so that the end says what held it.
+    options.frontiers.assumed_is_frontier = false;
     Explorer explorer(ControllerParams{}, options, [&](bool) { return world.map(); });
     world.run(explorer, 600.0);
     EXPECT_TRUE(explorer.done());

@@ -183,18 +183,18 @@ TEST(Mission, TheReportRecordsTheOptionsItRanWith) {
   MissionOptions options = small_mission();
   options.max_sim_time_s = 1.0;
   options.navigate = false;
-  options.plane_floor = true;
-  options.wall_match = true;
-  options.topology.traversability.level_ramps_are_floor = true;
+  options.plane_floor = false;
+  options.wall_match = false;
+  options.topology.traversability.level_ramps_are_floor = false;
   options.exploration.frontiers.path_cost_power = 2.0;
   options.depth_noise = false;
   options.topology.graph.detour_ratio = std::numeric_limits<double>::infinity();
   const nlohmann::json o = run_mission(options).report["options"];
-  EXPECT_EQ(o["plane-floor"], true) << o.dump(2);
-  EXPECT_EQ(o["wall-match"], true);
-  EXPECT_EQ(o["height-anchor"], false);
-  EXPECT_EQ(o["level-ramps-are-floor"], true);
-  EXPECT_EQ(o["look-at-start"], false);
+  EXPECT_EQ(o["plane-floor"], false) << o.dump(2);
+  EXPECT_EQ(o["wall-match"], false);
+  EXPECT_EQ(o["height-anchor"], true);  // the defaults
+  EXPECT_EQ(o["look-at-start"], true);
+  EXPECT_EQ(o["level-ramps-are-floor"], false);
   EXPECT_DOUBLE_EQ(o["frontier-path-power"].get<double>(), 2.0);
   EXPECT_EQ(o["no-depth-noise"], true);
   EXPECT_EQ(o["no-semantic"], true);  // small_mission() leaves the semantic map out

@@ -59,7 +59,7 @@ TEST_F(ScenarioFiles, EveryShippedScenarioLoads) {
 TEST_F(ScenarioFiles, OverridesReachTheMission) {
   const Scenario s = load_scenario(write(R"(name: quick
 seed: 9
-plane_floor: true
+plane_floor: false
 route: [[0.6, 1.8], [1.5, 1.2]]
 goal: [1.0, 1.0]
 sensing:
@@ -67,15 +67,15 @@ sensing:
   odometry: {gyro_bias: 0.001}
 rates: {metric_map: 15, victim_detector: 10, semantic_points: 30, segmentation_passes: 1}
 modules: {navigate: false}
-localization: {wall_match: true}
-exploration: {level_ramps_are_floor: true, look_at_start: true, frontier_path_power: 2,
+localization: {wall_match: false}
+exploration: {level_ramps_are_floor: false, look_at_start: false, frontier_path_power: 2,
               narrow_to_finish: true}
 expect:
   - route_completed == true
 )"));
   EXPECT_EQ(s.name, "quick");
   EXPECT_EQ(s.mission.seed, 9u);
-  EXPECT_TRUE(s.mission.plane_floor);
+  EXPECT_FALSE(s.mission.plane_floor);
   ASSERT_EQ(s.mission.arena->route_m.size(), 2u);
   EXPECT_EQ(s.mission.arena->goal_m, Eigen::Vector2d(1.0, 1.0));
   const RobotParams shipped = load_robot_params(test::asset("robots/p3at.yaml"));
@@ -88,12 +88,12 @@ expect:
   EXPECT_DOUBLE_EQ(s.mission.semantic.segment_every_s, 1.0);
   EXPECT_FALSE(s.mission.navigate);
   EXPECT_TRUE(s.mission.victim_search);
-  EXPECT_TRUE(s.mission.wall_match);
-  EXPECT_FALSE(s.mission.height_anchor);
+  EXPECT_FALSE(s.mission.wall_match);
+  EXPECT_TRUE(s.mission.height_anchor);  // the default
   EXPECT_TRUE(s.mission.explore);
-  EXPECT_TRUE(s.mission.topology.traversability.level_ramps_are_floor);
+  EXPECT_FALSE(s.mission.topology.traversability.level_ramps_are_floor);
   EXPECT_FALSE(s.mission.topology.traversability.fitted_ramp_slopes);
-  EXPECT_TRUE(s.mission.exploration.frontiers.assumed_is_frontier);
+  EXPECT_FALSE(s.mission.exploration.frontiers.assumed_is_frontier);
   EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.path_cost_power, 2.0);
   EXPECT_TRUE(s.mission.exploration.narrow_to_finish);
   EXPECT_FALSE(s.mission.exploration.second_looks);
