@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 
 #include "app/explorer.hpp"
 #include "app/topology_cmd.hpp"
@@ -50,22 +49,21 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
                                       : nlohmann::json::object();
     if (report.contains("options") && report["options"].is_object()) {
       const nlohmann::json& o = report["options"];
-      const auto field = [&](const char* key, const auto& fallback) {
-        using T = std::decay_t<decltype(fallback)>;
-        const nlohmann::json& v = o.value(key, nlohmann::json());
-        if (std::is_same_v<T, bool> ? !v.is_boolean() : !v.is_number()) {
-          throw std::runtime_error(
-              report_path.string() + ": field options." + key +
-              (std::is_same_v<T, bool> ? ": expected true or false" : ": expected a number"));
+      const auto field = [&](const char* key, bool boolean) {
+        nlohmann::json v = o.value(key, nlohmann::json());
+        if (boolean ? !v.is_boolean() : !v.is_number()) {
+          throw std::runtime_error(report_path.string() + ": field options." + key +
+                                   (boolean ? ": expected true or false" : ": expected a number"));
         }
-        return v.get<T>();
+        return v;
       };
       if (!options.fitted_ramp_slopes_given)
-        params.fitted_ramp_slopes = field("fitted-ramp-slopes", false);
+        params.fitted_ramp_slopes = field("fitted-ramp-slopes", true).get<bool>();
       if (!options.level_ramps_given)
-        params.level_ramps_are_floor = field("level-ramps-are-floor", false);
-      if (!options.robot_radius_given) params.robot_radius_m = field("robot-radius", 0.0);
-      exploration.path_clearance_m = field("path-clearance", 0.0);
+        params.level_ramps_are_floor = field("level-ramps-are-floor", true).get<bool>();
+      if (!options.robot_radius_given)
+        params.robot_radius_m = field("robot-radius", false).get<double>();
+      exploration.path_clearance_m = field("path-clearance", false).get<double>();
       rules = "the run's own (report.json options)";
     }
     if (options.with_victims) {
