@@ -23,16 +23,16 @@ bool in_sight(const TraversabilityMap& map, const Eigen::Vector2d& a_m,
 
 }  // namespace
 
-// A frontier cell of the map's assumed ground (FrontierParams::assumed_is_frontier); 1: one at
-// the unknown's edge, 2: clustered.
-constexpr std::uint8_t kAssumedFrontier = 3;
+// What find_frontiers marks a cell: not a frontier, one at the unknown's edge, one of the map's
+// assumed ground (FrontierParams::assumed_is_frontier), or already clustered.
+constexpr std::uint8_t kNotFrontier = 0, kEdgeFrontier = 1, kAssumedFrontier = 2, kClustered = 3;
 
 std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
                                             const FrontierParams& params,
                                             const std::vector<std::uint8_t>* ignore) {
   const CellSpec& spec = map.spec();
   const int nx = spec.dims.x(), ny = spec.dims.y();
-  std::vector<std::uint8_t> frontier(spec.cell_count(), 0);
+  std::vector<std::uint8_t> frontier(spec.cell_count(), kNotFrontier);
   for (int y = 0; y < ny; ++y) {
     for (int x = 0; x < nx; ++x) {
       const size_t i = map.index({x, y});
@@ -45,7 +45,7 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
       for (const auto& d : kSides) {
         const Eigen::Vector2i c(x + d[0], y + d[1]);
         if (map.contains(c) && map.kind(map.index(c)) == CellKind::unknown) {
-          frontier[i] = 1;
+          frontier[i] = kEdgeFrontier;
           break;
         }
       }
@@ -61,9 +61,9 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
     // 0.70-0.73 of the floor and 2-3 of its 4 victims, its south half unseen; apart, 0.75-0.90
     // and 4 of 4 each.
     const std::uint8_t type = frontier[start];
-    if (type != 1 && type != kAssumedFrontier) continue;
+    if (type != kEdgeFrontier && type != kAssumedFrontier) continue;
     FrontierCluster cluster;
-    frontier[start] = 2;
+    frontier[start] = kClustered;
     stack.assign(1, start);
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     while (!stack.empty()) {
@@ -76,7 +76,7 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
         for (int dx = -1; dx <= 1; ++dx) {
           const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
           if (!map.contains(q) || frontier[map.index(q)] != type) continue;
-          frontier[map.index(q)] = 2;
+          frontier[map.index(q)] = kClustered;
           stack.push_back(map.index(q));
         }
       }
