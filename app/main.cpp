@@ -498,6 +498,12 @@ int main(int argc, char** argv) {
           ->add_option("--robot-radius", trav_options.params.robot_radius_m,
                        "Obstacles and drops are inflated by this (m; default: as the run had it)")
           ->check(CLI::PositiveNumber);
+  trav_cmd->add_flag("--heights", trav_options.heights,
+                     "Every walkable cell's surface height, free or blocked, reached or not");
+  trav_cmd
+      ->add_flag("--drops", trav_options.drops,
+                 "With --heights: 'v' on the cells beside a drop (their margins block)")
+      ->needs("--heights");
   bool trav_no_victims = false;
   trav_cmd->add_flag("--no-victims", trav_no_victims,
                      "Leave the found victims out (the explorer marks them as obstacles)");

@@ -110,12 +110,20 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
                  "rescue traversability: --region: expected x0 < x1, y0 < y1 inside the map\n");
     return 2;
   }
-  std::printf(
-      "legend: per cell, a digit: free and reached from (%.2f, %.2f), its surface height in "
-      "tenths of a metre (9: 0.9 m and above); lower-case f r p: free, not reached (floor, "
-      "inclined ramp, flat ramp); upper-case F R P and #: blocked by the margins (# an "
-      "obstacle); '.': unknown\n",
-      from.x(), from.y());
+  if (options.heights) {
+    std::printf(
+        "legend: per cell, a digit: walkable (floor, inclined or flat ramp), its surface height "
+        "in tenths of a metre (9: 0.9 m and above), free or not%s; '#': an obstacle; '.': "
+        "unknown\n",
+        options.drops ? " ('v': beside a drop, its margin blocks)" : "");
+  } else {
+    std::printf(
+        "legend: per cell, a digit: free and reached from (%.2f, %.2f), its surface height in "
+        "tenths of a metre (9: 0.9 m and above); lower-case f r p: free, not reached (floor, "
+        "inclined ramp, flat ramp); upper-case F R P and #: blocked by the margins (# an "
+        "obstacle); '.': unknown\n",
+        from.x(), from.y());
+  }
   // Column labels: over the cell at each whole metre its last digit ('-' for a negative one),
   // and under them the cell's tenths above that metre (x = -0.1 m: 9 above the -1 m mark).
   for (int row = 0; row < 2; ++row) {
@@ -129,6 +137,7 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
     }
     std::printf("\n");
   }
+  const std::vector<std::uint8_t> drops = options.drops ? map.drops() : std::vector<std::uint8_t>();
   size_t free_cells = 0, reached = 0;
   for (int y = c1.y(); y >= c0.y(); --y) {
     std::printf("%6.2f ", map.centre_of(Eigen::Vector2i(c0.x(), y)).y());
@@ -136,11 +145,16 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
       const size_t i = map.index({x, y});
       const CellKind k = map.kind(i);
       char ch = kind_letter(k);
-      if (k != CellKind::unknown && k != CellKind::obstacle) {
+      const auto height_digit = [&] {
+        return char('0' + std::clamp(int(std::lround(map.surface_z_m(i) * 10.0)), 0, 9));
+      };
+      if (options.heights) {
+        if (walkable(k)) ch = options.drops && drops[i] ? 'v' : height_digit();
+      } else if (k != CellKind::unknown && k != CellKind::obstacle) {
         if (!map.free(i)) {
           ch = char(ch - 'a' + 'A');
         } else if (reach[i]) {
-          ch = char('0' + std::clamp(int(std::lround(map.surface_z_m(i) * 10.0)), 0, 9));
+          ch = height_digit();
         }
       }
       free_cells += map.free(i);

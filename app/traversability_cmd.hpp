@@ -26,6 +26,12 @@ struct TraversabilityCommandOptions {
   // path-clearance), or params' when the report has none (one written before session 24).
   bool fitted_ramp_slopes_given = false, level_ramps_given = false, robot_radius_given = false;
   bool with_victims = true;      // the found victims (report.json) as the explorer's obstacles
+  // Every walkable cell's surface height as its digit, free or blocked, reached or not (what
+  // the margins and the reach hide: a ramp's layers, a step the map holds).
+  bool heights = false;
+  // Over that, 'v' on the walkable cells beside a drop (a platform's or a ramp's side): with
+  // the obstacles, the cells whose margins block.
+  bool drops = false;
   double track_radius_m = 0.25;  // TopologyOptions::track_radius_m
 };
 

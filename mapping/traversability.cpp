@@ -143,9 +143,22 @@ bool TraversabilityMap::at_drop(int x, int y, const std::vector<float>& median) 
       if (step > params_.max_step_m) return true;
       const bool ramp_i = kind_[i] == CellKind::inclined_ramp,
                  ramp_j = kind_[j] == CellKind::inclined_ramp;
-      const size_t ramp = ramp_i ? i : j;
+      const size_t ramp = ramp_i ? i : j, beside = ramp_i ? j : i;
+      // With fitted_ramp_slopes, the ramp above the ground beside it, not a platform's top:
+      // where a ramp's top row meets the platform the labels of the two interleave, and the
+      // platform's surface (0.339 m, just under a voxel layer's edge) lies in either of two
+      // layers, so a ramp cell there has platform cells a layer above or below it across the
+      // slope. Taken for a side, one such pair's margins closed the large arena's corridor
+      // bridge. Not without fitted slopes: there these margins kept goals off the small arena's
+      // east ramp's top corner (measured, seeds 1-12: 2 runs of 12 met both targets with the
+      // rule, 5 tipped over off the ramp's west side near its top; 7 of 12 without).
+      const bool platform_top =
+          params_.fitted_ramp_slopes &&
+          (median[ramp] <= median[beside] ||
+           (kind_[beside] == CellKind::flat_ramp && median[beside] > params_.max_step_m));
       if (params_.ramp_sides_are_drops && ramp_i != ramp_j && step > 0.5 * spec_.resolution_m &&
-          ramp_cells_round(ramp) >= 6 && ramp_rises(ramp) && !along_slope(ramp, dx[k], dy[k])) {
+          !platform_top && ramp_cells_round(ramp) >= 6 && ramp_rises(ramp) &&
+          !along_slope(ramp, dx[k], dy[k])) {
         return true;
       }
     } else if (kind_[j] == CellKind::unknown && median[i] > params_.max_step_m &&
@@ -154,6 +167,18 @@ bool TraversabilityMap::at_drop(int x, int y, const std::vector<float>& median) 
     }
   }
   return false;
+}
+
+std::vector<std::uint8_t> TraversabilityMap::drops() const {
+  std::vector<std::uint8_t> out(spec_.cell_count(), 0);
+  const std::vector<float> median = median_surface();
+  for (int y = 0; y < spec_.dims.y(); ++y) {
+    for (int x = 0; x < spec_.dims.x(); ++x) {
+      const size_t i = index({x, y});
+      out[i] = walkable(kind_[i]) && at_drop(x, y, median);
+    }
+  }
+  return out;
 }
 
 void TraversabilityMap::update_margins() {

@@ -527,8 +527,10 @@ TEST(Traversability, LevelGroundLabelledRampIsFloorAndARampStaysARamp) {
 // A ramp as the metric map draws it: voxel layers 0.1 m apart whose edges run a cell or two
 // ragged across it. Paths that keep the wheels level run up a ramp along its slope only; the
 // slope read off two cells 3 either way (the default) turns 45 degrees where one sits across a
-// ragged edge, and no path gets past the foot (the large arena's corridor bridge); fitted to
-// the ramp's cells (fitted_ramp_slopes), it does.
+// ragged edge, and no path gets onto the platform: the top row, a layer under the platform and
+// its slope turned, is taken for a ramp's side beside it (the large arena's corridor bridge).
+// Fitted to the ramp's cells (fitted_ramp_slopes), a path runs up it, and a platform beside
+// the ramp's top is no side (WhereARampMeetsAPlatformInTwoLayersThePathRunsOn).
 TEST(Traversability, APathRunsUpARampWhoseLayersHaveRaggedEdges) {
   CellSpec spec;
   spec.dims = Eigen::Vector2i(50, 30);
@@ -599,6 +601,40 @@ TEST(Traversability, APathRunsOnFromARampOntoAPlatformLabelledRampAtItsEdge) {
   params.fitted_ramp_slopes = true;
   const TraversabilityMap map(spec, kind, z, params);
   EXPECT_GT(map.shortest_path_m({0.5, 1.05}, {4.2, 1.05}), 3.6);
+}
+
+// The platform's top (0.339 m) lies just under a voxel layer's edge: its cells are in either of
+// two layers, and where the ramp's top row meets it the labels of the two interleave. With
+// fitted slopes a ramp cell with a platform cell a layer below it across the slope is no ramp's
+// side: taken for one, such pairs' margins closed the large arena's corridor bridge (its map,
+// seed 2 of session 25). Without, they are (the small arena's explorations tipped over more).
+TEST(Traversability, WhereARampMeetsAPlatformInTwoLayersThePathRunsOn) {
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(50, 30);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int y = 9; y < 21; ++y) {     // the ramp: y 0.9-2.1, up the x axis from x 1.0
+    for (int x = 10; x < 50; ++x) {  // its layers every 0.4 m, its top and the platform from x 2.6
+      const size_t i = size_t(y) * 50 + size_t(x);
+      const bool top = x >= 26;
+      // The top: the platform's layer 0.4 m north of y 1.5, 0.3 m south of it, and the ramp's
+      // labels reaching on to x 3.0 on the north half.
+      kind[i] = !top || (x < 30 && y >= 15) ? CellKind::inclined_ramp : CellKind::flat_ramp;
+      z[i] = top ? (y >= 15 ? 0.4f : 0.3f) : 0.1f * float((x - 10) / 4);
+    }
+  }
+  TraversabilityParams params;
+  params.level_wheels_on_paths = true;
+  params.ramp_sides_are_drops = true;
+  const TraversabilityMap differences(spec, kind, z, params);
+  EXPECT_LT(differences.shortest_path_m({0.5, 1.5}, {4.5, 1.5}), 0.0);
+  params.fitted_ramp_slopes = true;
+  TraversabilityMap map(spec, kind, z, params);
+  map.update_margins();
+  EXPECT_GT(map.shortest_path_m({0.5, 1.5}, {4.5, 1.5}), 3.9);
+  // The ramp's sides stay drops: from its middle to the floor beside it only back down its foot.
+  const double down = map.shortest_path_m({1.85, 1.5}, {1.85, 0.25});
+  EXPECT_TRUE(down < 0 || down > 1.8) << down;
 }
 
 // A skid-steer robot that turns on a slope slides down it (the small arena's east ramp: it
@@ -724,7 +760,7 @@ TEST(Navigation, SmallArenaMissionReachesTheGoalOverItsOwnMaps) {
   const nlohmann::json& t = result.report["topology"];
   const nlohmann::json& n = result.report["navigation"];
   EXPECT_TRUE(result.goal_reached) << n.dump(2);
-  EXPECT_EQ(t["edges_crossing_walls"].get<int>(), 0);             // issue 5: must be 0
+  EXPECT_EQ(t["edges_crossing_walls"].get<int>(), 0);  // issue 5: must be 0
   EXPECT_GE(t["nodes_by_class"]["inclined_ramp"].get<int>(), 2);  // one per ramp
   // The platforms: 2 nodes on the floor box without the localization (the 2.4 m one split), 1
   // with session 24's defaults (measured; every floor cell is still covered, below).
@@ -767,6 +803,21 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
   EXPECT_EQ(at(1.65, 3.75), 'p');
   EXPECT_EQ(at(4.45, 0.75), 'F');  // 0.15 m from the flat ramp's side: the margin blocks it
   EXPECT_NE(rows[rows.size() - 2].find("m^2 free"), std::string::npos);
+  // --heights: every walkable cell's height, free or not, reached or not; --drops over it.
+  TraversabilityCommandOptions heights = options;
+  heights.heights = heights.drops = true;
+  ::testing::internal::CaptureStdout();
+  ASSERT_EQ(run_traversability_command(heights), 0);
+  std::istringstream height_out(::testing::internal::GetCapturedStdout());
+  rows.clear();
+  for (std::string line; std::getline(height_out, line);) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 1u + 2u + 50u + 1u + 1u);
+  EXPECT_NE(rows[0].find("'v': beside a drop"), std::string::npos) << rows[0];
+  EXPECT_EQ(at(1.65, 3.75), '3');  // not reached, its height all the same
+  EXPECT_EQ(at(4.45, 0.75), '0');  // blocked by the margin: the floor's height
+  EXPECT_EQ(at(4.45, 0.95), 'v');  // the flat ramp's side, and the floor below it
+  EXPECT_EQ(at(4.45, 0.85), 'v');
+  EXPECT_EQ(at(4.45, 1.55), '3');
   // A report written before its `options` record: the defaults.
   EXPECT_EQ(rows.back().rfind("rules: the defaults but as given:", 0), 0u) << rows.back();
   // The run's own rules, from its report; a rule given on the command line wins.
