@@ -729,8 +729,11 @@ MissionResult run_mission(const MissionOptions& options) {
   }
   result.mapping_complete =
       explore ? mapping_stop == "explored" : result.stop_reason == StopReason::route_completed;
-  // Navigation follows a finished drive, and an exploration that ran out of time.
-  const bool mapped = result.mapping_complete || (explore && mapping_stop == "time_budget");
+  // Navigation follows a finished drive, and an exploration that ran out of time or ended
+  // stuck (targets failed in a row: the map it built still holds most of the arena, and a user
+  // wants to know whether the goal can be reached over it).
+  const bool mapped = result.mapping_complete ||
+                      (explore && (mapping_stop == "time_budget" || mapping_stop == "stuck"));
 
   // Planning and navigation to the goal over the maps the drive built.
   std::optional<TopologyBuild> topology;

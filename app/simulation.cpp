@@ -187,7 +187,7 @@ void Simulation::physics_tick(std::int64_t) {
   robot_->step_motors(physics_->dt_s());
   physics_->step();
   const WheelRates rates = robot_->wheel_rates();
-  odometry_->update(rates, robot_->yaw_rate_radps(), robot_->pitch_rad(), robot_->roll_rad(),
+  odometry_->update(rates, robot_->body_rates_radps(), robot_->pitch_rad(), robot_->roll_rad(),
                     physics_->dt_s());
   for (int i = 0; i < 4; ++i) {
     const double set = robot_->wheel_set_radps(i), turning = rates.wheel_radps[size_t(i)];

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <queue>
 
@@ -55,26 +56,67 @@ Segment describe(const OccupancyGrid& grid, const std::vector<size_t>& voxels, i
   s.centroid_m = sum / double(voxels.size());
   const Eigen::Vector2d c2 = s.centroid_m.head<2>();
   if (seg_class == int(SegClass::inclined_ramp)) {
-    // z = a x + b y + c by least squares, about the centroid for conditioning.
-    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& p : centres) {
-      const Eigen::Vector3d row(p.x() - c2.x(), p.y() - c2.y(), 1.0);
-      A += row * row.transpose();
-      rhs += row * (p.z() - s.centroid_m.z());
+    // z = a x + b y + c by least squares, about the centroid for conditioning, over the
+    // surface: per column the segment's top voxel (a ramp's side face, seen from beside it, is
+    // labelled ramp too, and its voxels below the top tilt the plane towards that side). Then
+    // twice more over the surface voxels within kInlier_m of the plane: the network's ramp
+    // labels spill onto the level floor and platform round a ramp. A ramp's own voxel centres
+    // lie within about 0.07 m of its plane (0.1 m layers, two where the surface crosses one).
+    // Measured on the small arena's route map (session 25): the ramps' slopes 15.4 and 15.3
+    // deg (15.8 true; 14.2 and 13.8 over all voxels), the east one's direction 13 deg off (18).
+    constexpr double kInlier_m = 0.08;
+    std::map<std::pair<int, int>, size_t> top_of_column;
+    for (size_t k = 0; k < voxels.size(); ++k) {
+      const Eigen::Vector3i key = grid.key_of_index(voxels[k]);
+      auto [it, fresh] = top_of_column.try_emplace({key.x(), key.y()}, k);
+      if (!fresh && centres[k].z() > centres[it->second].z()) it->second = k;
     }
-    const Eigen::Vector3d plane = A.ldlt().solve(rhs);
+    std::vector<std::uint8_t> inlier(centres.size(), 0);
+    for (const auto& [column, k] : top_of_column) inlier[k] = 1;
+    const std::vector<std::uint8_t> surface = inlier;
+    Eigen::Vector3d plane = Eigen::Vector3d::Zero();
+    for (int pass = 0; pass < 3; ++pass) {
+      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+      size_t used = 0;
+      for (size_t k = 0; k < centres.size(); ++k) {
+        if (!inlier[k]) continue;
+        const Eigen::Vector3d& p = centres[k];
+        const Eigen::Vector3d row(p.x() - c2.x(), p.y() - c2.y(), 1.0);
+        A += row * row.transpose();
+        rhs += row * (p.z() - s.centroid_m.z());
+        ++used;
+      }
+      if (used < 3) break;
+      plane = A.ldlt().solve(rhs);
+      for (size_t k = 0; k < centres.size(); ++k) {
+        const Eigen::Vector3d& p = centres[k];
+        const double fitted = s.centroid_m.z() + plane.x() * (p.x() - c2.x()) +
+                              plane.y() * (p.y() - c2.y()) + plane.z();
+        inlier[k] = surface[k] && std::abs(p.z() - fitted) <= kInlier_m;
+      }
+    }
     const Eigen::Vector2d gradient(plane.x(), plane.y());
     if (gradient.norm() > 1e-6) {
       s.downhill = -gradient.normalized();
       s.slope_deg = rad_to_deg(std::atan(gradient.norm()));
     }
+    // The bottom edge's mid-point: of the voxels on the plane, the lowest along the slope, and
+    // across it their middle.
+    Eigen::Vector2d on_plane = Eigen::Vector2d::Zero();
+    size_t on = 0;
+    for (size_t k = 0; k < centres.size(); ++k) {
+      if (inlier[k]) on_plane += centres[k].head<2>(), ++on;
+    }
+    const Eigen::Vector2d mid = on > 0 ? Eigen::Vector2d(on_plane / double(on)) : c2;
     double lowest = -1e300;
-    for (const Eigen::Vector3d& p : centres) {
-      lowest = std::max(lowest, (p.head<2>() - c2).dot(s.downhill));
+    for (size_t k = 0; k < centres.size(); ++k) {
+      if (on == 0 || inlier[k]) {
+        lowest = std::max(lowest, (centres[k].head<2>() - mid).dot(s.downhill));
+      }
     }
     // The voxel centres stop half a voxel short of the edge.
-    s.bottom_edge_m = c2 + s.downhill * (lowest + 0.5 * grid.spec().resolution_m);
+    s.bottom_edge_m = mid + s.downhill * (lowest + 0.5 * grid.spec().resolution_m);
   }
   // The longer horizontal axis (principal component) and the extent along it.
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();

@@ -393,6 +393,34 @@ TraversabilityMap TraversabilityMap::from_maps(const OccupancyGrid& grid,
       if (alone) filtered[cell] = walk[cell];
     }
   }
+  // A column with nothing occupied between two walkable cells, west and east or south and
+  // north, within a step of each other is a crack in the view, not a gap in the ground: rays
+  // grazing a surface that falls away (a ramp's top seen from the platform past it) clear its
+  // voxels without a hit. Unfilled, the one-cell strip at the top of the large arena's
+  // corridor bridge's down ramp closed the way off its platform; a 0.1 m crack is nothing to
+  // the P3-AT's 0.22 m wheels. It takes their mean height, and the inclined ramp's kind when
+  // either is one (its rules are the stricter), else the lower one's.
+  const std::vector<CellKind> before = filtered;
+  for (int y = 1; y + 1 < g.dims.y(); ++y) {
+    for (int x = 1; x + 1 < g.dims.x(); ++x) {
+      const size_t cell = size_t(y) * g.dims.x() + x;
+      if (before[cell] != CellKind::unknown) continue;
+      for (const size_t apart : {size_t(1), size_t(g.dims.x())}) {
+        const size_t a = cell - apart, b = cell + apart;
+        if (!walkable(before[a]) || !walkable(before[b]) ||
+            std::abs(surface[a] - surface[b]) > params.max_step_m) {
+          continue;
+        }
+        const size_t low = surface[a] <= surface[b] ? a : b;
+        filtered[cell] =
+            before[a] == CellKind::inclined_ramp || before[b] == CellKind::inclined_ramp
+                ? CellKind::inclined_ramp
+                : before[low];
+        surface[cell] = 0.5f * (surface[a] + surface[b]);
+        break;
+      }
+    }
+  }
   return TraversabilityMap(spec, std::move(filtered), std::move(surface), params);
 }
 

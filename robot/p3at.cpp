@@ -122,8 +122,8 @@ WheelRates P3at::wheel_rates() const {
   return rates;
 }
 
-double P3at::yaw_rate_radps() const {
-  return physics_.body_angular_velocity_radps(chassis_).dot(T_world_body().linear().col(2));
+Eigen::Vector3d P3at::body_rates_radps() const {
+  return T_world_body().linear().transpose() * physics_.body_angular_velocity_radps(chassis_);
 }
 
 double P3at::pitch_rad() const {

@@ -48,8 +48,9 @@ class P3at {
   Pose2 pose2() const;             // true planar pose of the chassis centre
   Eigen::Vector3d velocity_mps() const;
   WheelRates wheel_rates() const;
-  // Yaw rate of the chassis about its own up axis (rad/s): what a yaw gyro on it measures.
-  double yaw_rate_radps() const;
+  // The chassis' angular velocity in its own axes (rad/s; x forwards, y left, z up): what a
+  // three-axis gyro on it measures.
+  Eigen::Vector3d body_rates_radps() const;
   // Chassis attitude (rad) as an IMU reports it: pitch about y (positive nose down), roll
   // about x, in the yaw-pitch-roll convention of make_transform.
   double pitch_rad() const;

@@ -1,5 +1,6 @@
 #include "robot/wheel_odometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rescue {
@@ -13,8 +14,8 @@ Transform WheelOdometry::T_world_body() const {
                         pose_.yaw_rad);
 }
 
-void WheelOdometry::update(const WheelRates& rates, double true_yaw_rate_radps, double pitch_rad,
-                           double roll_rad, double dt_s) {
+void WheelOdometry::update(const WheelRates& rates, const Eigen::Vector3d& true_body_rates_radps,
+                           double pitch_rad, double roll_rad, double dt_s) {
   pitch_rad_ = pitch_rad;
   roll_rad_ = roll_rad;
   const double left_m = rates.left_radps * wheels_.radius_m * dt_s;
@@ -23,9 +24,12 @@ void WheelOdometry::update(const WheelRates& rates, double true_yaw_rate_radps, 
   if (params_.linear_noise > 0) ds += params_.linear_noise * std::abs(ds) * rng_.normal();
   double dyaw = 0.0;
   if (params_.yaw_source == YawSource::gyro) {
-    double reading = true_yaw_rate_radps + params_.gyro_bias_radps;
-    if (params_.gyro_noise_radps > 0) reading += params_.gyro_noise_radps * rng_.normal();
-    dyaw = reading * dt_s;
+    double up = true_body_rates_radps.z() + params_.gyro_bias_radps;
+    if (params_.gyro_noise_radps > 0) up += params_.gyro_noise_radps * rng_.normal();
+    // The heading's rate (yaw of yaw-pitch-roll) from the body rates at the IMU's attitude.
+    const double left = true_body_rates_radps.y();
+    dyaw = (left * std::sin(roll_rad) + up * std::cos(roll_rad)) /
+           std::max(std::cos(pitch_rad), 0.1) * dt_s;
   } else {
     dyaw = (right_m - left_m) / params_.effective_track_m;
     if (params_.angular_noise > 0) dyaw += params_.angular_noise * std::abs(dyaw) * rng_.normal();

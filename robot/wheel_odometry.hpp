@@ -15,12 +15,16 @@ class WheelOdometry {
   WheelOdometry(const WheelParams& wheels, const OdometryParams& params, const Pose2& start,
                 double start_z_m, Rng rng);
 
-  // Integrates wheel rates and the true yaw rate of the chassis (rad/s; the gyro reads it with
-  // its noise and bias) held for dt_s seconds (midpoint rule). `pitch_rad` and `roll_rad` are
-  // the chassis attitude an IMU reports (exact here): on a slope the wheel distance is split
-  // into its horizontal and vertical parts, so the odometry also tracks height.
-  void update(const WheelRates& rates, double true_yaw_rate_radps, double pitch_rad,
-              double roll_rad, double dt_s);
+  // Integrates wheel rates and the chassis' true angular velocity in its own axes (rad/s;
+  // the gyro reads its up axis with its noise and bias, the others exactly) held for dt_s
+  // seconds (midpoint rule). `pitch_rad` and `roll_rad` are the chassis attitude an IMU
+  // reports (exact here): on a slope the wheel distance is split into its horizontal and
+  // vertical parts, so the odometry also tracks height, and the heading's rate is the body
+  // rates' yaw-pitch-roll rate (tilted, the chassis turns about its own up axis, not the
+  // vertical: a heading from that axis' rate alone is 1.1 deg off after an eighth of a turn on
+  // a 15.8 deg ramp, and stays off once the robot leaves it).
+  void update(const WheelRates& rates, const Eigen::Vector3d& true_body_rates_radps,
+              double pitch_rad, double roll_rad, double dt_s);
 
   const Pose2& pose() const { return pose_; }
   double z_m() const { return z_m_; }

@@ -108,6 +108,37 @@ TEST(RobotPhysics, GyroOdometryTracksAStraightDriveAndATurn) {
   EXPECT_LT(std::abs(rad_to_deg(wrap_angle_rad(truth.yaw_rad - odom.yaw_rad))), 0.5);
 }
 
+TEST(RobotPhysics, GyroOdometryKeepsItsHeadingThroughATurnOnARamp) {
+  // Turning on a 15.8 deg slope, the chassis turns about its own up axis, off the vertical: the
+  // heading (the chassis' x axis in the level plane) turns faster than that axis' rate facing
+  // up or down the slope and slower facing across, 1.1 deg apart after an eighth of a turn
+  // (0 after a quarter). A heading integrated from a yaw gyro alone keeps that error once the
+  // robot leaves the slope (1.4 deg at a roll on the large arena's ridge, kept for 600 s).
+  Simulation sim(test::ramp_arena(), test::p3at_params(), physics_only());
+  sim.set_command_override(Twist{0.2, 0.0});
+  for (int i = 0; i < 240 * 30 && sim.robot().T_world_body().translation().x() < 3.0; ++i) {
+    sim.step();
+  }
+  ASSERT_GE(sim.robot().T_world_body().translation().x(), 3.0) << "the ramp's middle not reached";
+  const auto heading_error_deg = [&] {
+    return rad_to_deg(wrap_angle_rad(sim.robot().pose2().yaw_rad - sim.odometry().pose().yaw_rad));
+  };
+  const double before = heading_error_deg();
+  const double yaw0 = sim.robot().pose2().yaw_rad;
+  sim.set_command_override(Twist{0.0, 0.6});
+  double turned = 0.0, last = yaw0;
+  for (int i = 0; i < 240 * 20 && turned < 0.25 * M_PI; ++i) {
+    sim.step();
+    turned += wrap_angle_rad(sim.robot().pose2().yaw_rad - last);
+    last = sim.robot().pose2().yaw_rad;
+  }
+  sim.set_command_override(Twist{0.0, 0.0});
+  run_for(sim, 0.5);
+  ASSERT_GE(turned, 0.25 * M_PI) << "the robot did not turn an eighth on the ramp";
+  // The gyro and the attitude read exactly here.
+  EXPECT_LT(std::abs(heading_error_deg() - before), 0.1) << "turned " << rad_to_deg(turned);
+}
+
 TEST(RobotPhysics, OnAPlaneFloorAnInPlaceTurnLeavesTheChassisWhereItWas) {
   // On a box the size of the large arena's floor, Bullet's contacts lose precision away from
   // its centre: a full turn in place slid the chassis 9-10 cm 25 m from it. With the floor
