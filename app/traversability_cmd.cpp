@@ -138,6 +138,9 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
     std::printf("\n");
   }
   const std::vector<std::uint8_t> drops = options.drops ? map.drops() : std::vector<std::uint8_t>();
+  const auto height_digit = [&](size_t i) {
+    return char('0' + std::clamp(int(std::lround(map.surface_z_m(i) * 10.0)), 0, 9));
+  };
   size_t free_cells = 0, reached = 0;
   for (int y = c1.y(); y >= c0.y(); --y) {
     std::printf("%6.2f ", map.centre_of(Eigen::Vector2i(c0.x(), y)).y());
@@ -145,16 +148,13 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
       const size_t i = map.index({x, y});
       const CellKind k = map.kind(i);
       char ch = kind_letter(k);
-      const auto height_digit = [&] {
-        return char('0' + std::clamp(int(std::lround(map.surface_z_m(i) * 10.0)), 0, 9));
-      };
       if (options.heights) {
-        if (walkable(k)) ch = options.drops && drops[i] ? 'v' : height_digit();
+        if (walkable(k)) ch = options.drops && drops[i] ? 'v' : height_digit(i);
       } else if (k != CellKind::unknown && k != CellKind::obstacle) {
         if (!map.free(i)) {
           ch = char(ch - 'a' + 'A');
         } else if (reach[i]) {
-          ch = height_digit();
+          ch = height_digit(i);
         }
       }
       free_cells += map.free(i);

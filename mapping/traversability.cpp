@@ -183,7 +183,7 @@ std::vector<std::uint8_t> TraversabilityMap::drops() const {
 
 void TraversabilityMap::update_margins() {
   blocked_.assign(spec_.cell_count(), 0);
-  const std::vector<float> median = median_surface();
+  const std::vector<std::uint8_t> drop = drops();
   const auto obstacle_disc = disc(params_.robot_radius_m / spec_.resolution_m);
   const auto unknown_disc = disc(params_.unknown_radius_m / spec_.resolution_m);
   const bool clearance = params_.clearance_cost_m > 0.0;
@@ -197,7 +197,7 @@ void TraversabilityMap::update_margins() {
       const std::vector<Eigen::Vector2i>* offsets = nullptr;
       if (!walkable(kind_[i])) {
         offsets = kind_[i] == CellKind::obstacle ? &obstacle_disc : &unknown_disc;
-      } else if (at_drop(x, y, median)) {
+      } else if (drop[i]) {
         offsets = &obstacle_disc;
       } else {
         continue;

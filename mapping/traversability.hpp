@@ -186,8 +186,8 @@ class TraversabilityMap {
   // Distance (m) from cell i's centre to the nearest obstacle or drop cell's centre, up to
   // clearance_cost_m (that value where none is nearer; 0 everywhere when the cost is off).
   float clearance_m(size_t i) const { return clearance_.empty() ? 0.0f : clearance_[i]; }
-  // Per cell 1 where it is a walkable cell beside a drop (the cells whose margins block, with
-  // the obstacles): what `rescue traversability --drops` shows.
+  // Per cell 1 where it is a walkable cell beside a drop: with the obstacles, the cells whose
+  // margins update_margins() lays down, and what `rescue traversability --drops` shows.
   std::vector<std::uint8_t> drops() const;
   // The kind of surface under a point (unknown outside the map).
   CellKind kind_at(const Eigen::Vector2d& p_m) const;
