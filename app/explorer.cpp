@@ -512,7 +512,16 @@ Twist Explorer::command(const Pose2& pose, double t_s, double pitch_rad, double 
         next_refresh_s_ = t_s + options_.replan_every_s;
         refresh_map(false);
         clusters_ = find_frontiers(*map_, options_.frontiers, &ignore_);
-        if (lead_target_ ? !lead_still_open() : !target_still_open()) {
+        // Not while on a ramp's slope: the next target may lie behind, and a skid-steer robot
+        // turning round there slides down it (the small arena: a frontier seen from the east
+        // ramp's top on the way down, the next goal 0.6 m behind on the platform, a turn, a
+        // tilt reflex and the robot off the ramp's side in 2 of 12 explorations). It drives on
+        // down the path, and takes the next target at the next refresh off the slope.
+        const Eigen::Vector2i here = map_->cell_of(p);
+        const bool on_slope = map_->contains(here) &&
+                              map_->kind(map_->index(here)) == CellKind::inclined_ramp &&
+                              map_->ramp_rises(map_->index(here));
+        if (!on_slope && (lead_target_ ? !lead_still_open() : !target_still_open())) {
           // Seen on the way: on to the next one.
           if (targets_.size() && targets_.back().outcome == "running")
             targets_.back().outcome = lead_target_ ? "lead_confirmed" : "frontier_gone";

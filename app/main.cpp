@@ -136,8 +136,10 @@ int main(int argc, char** argv) {
       ->add_option("--explore-budget", mission.exploration.budget_s,
                    "Simulated seconds the exploration may take (0: 300 s + 2 s per m^2)")
       ->check(CLI::NonNegativeNumber);
-  mission_cmd->add_flag("--fitted-ramp-slopes", mission.topology.traversability.fitted_ramp_slopes,
-                        "Ramps' slopes from a plane fitted to their cells (TraversabilityParams)");
+  mission_cmd->add_flag("--fitted-ramp-slopes,!--no-fitted-ramp-slopes",
+                        mission.topology.traversability.fitted_ramp_slopes,
+                        "Ramps' slopes from a plane fitted to their cells (default; "
+                        "TraversabilityParams)");
   mission_cmd->add_flag("--level-ramps-are-floor,!--no-level-ramps-are-floor",
                         mission.topology.traversability.level_ramps_are_floor,
                         "Ramp cells on level ground at the floor's height are floor (default; "
@@ -154,6 +156,12 @@ int main(int argc, char** argv) {
           "--frontier-path-power", mission.exploration.frontiers.path_cost_power,
           "A frontier's score is its gain over (path + 1 m) to this power (FrontierParams)")
       ->check(CLI::Range(1.0, 4.0))
+      ->capture_default_str();
+  mission_cmd
+      ->add_option("--goal-ramp-clearance", mission.exploration.frontiers.goal_ramp_clearance_m,
+                   "No exploration goal within this of an inclined ramp (m; 0: off the ramp "
+                   "only; FrontierParams)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   mission_cmd
       ->add_option("--path-clearance", mission.exploration.path_clearance_m,

@@ -63,6 +63,7 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"look-at-start", o.exploration.frontiers.assumed_is_frontier},
           {"narrow-to-finish", o.exploration.narrow_to_finish},
           {"frontier-path-power", o.exploration.frontiers.path_cost_power},
+          {"goal-ramp-clearance", o.exploration.frontiers.goal_ramp_clearance_m},
           {"second-looks", o.exploration.second_looks},
           {"locate-support", o.victims.locate.follow_support},
           {"plane-floor", o.plane_floor},

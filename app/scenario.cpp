@@ -292,6 +292,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
     }
     m.exploration.path_clearance_m =
         exploration.non_negative_or("path_clearance_m", m.exploration.path_clearance_m);
+    m.exploration.frontiers.goal_ramp_clearance_m = exploration.non_negative_or(
+        "goal_ramp_clearance_m", m.exploration.frontiers.goal_ramp_clearance_m);
     // The exploration's options, as the mission's flags of the same names.
     TraversabilityParams& t = m.topology.traversability;
     t.fitted_ramp_slopes = exploration.boolean_or("fitted_ramp_slopes", t.fitted_ramp_slopes);

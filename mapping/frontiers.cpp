@@ -103,6 +103,19 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
       if (d2 >= r_min * r_min && d2 <= r_max * r_max) ring.emplace_back(dx, dy);
     }
   }
+  // Cells within goal_ramp_clearance_m of a rising inclined-ramp cell (centre to centre).
+  std::vector<std::uint8_t> near_ramp(spec.cell_count(), 0);
+  const int reach = int(std::floor(params.goal_ramp_clearance_m / spec.resolution_m + 1e-9));
+  for (size_t i = 0; reach > 0 && i < near_ramp.size(); ++i) {
+    if (map.kind(i) != CellKind::inclined_ramp || !map.ramp_rises(i)) continue;
+    const Eigen::Vector2i c = map.cell_at(i);
+    for (int dy = -reach; dy <= reach; ++dy) {
+      for (int dx = -reach; dx <= reach; ++dx) {
+        const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
+        if (dx * dx + dy * dy <= reach * reach && map.contains(q)) near_ramp[map.index(q)] = 1;
+      }
+    }
+  }
   for (FrontierCluster& cluster : clusters) {
     cluster.goal_cell = SIZE_MAX;
     cluster.score = 0.0;
@@ -117,10 +130,10 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
         const Eigen::Vector2i g = fc + d;
         if (!map.contains(g)) continue;
         const size_t gi = map.index(g);
-        // Not on an inclined ramp: the robot turns in place at its goal, and a gyro's yaw on
-        // a slope drifts (about 4 % of each turn at 15.8 deg).
+        // Not on or beside an inclined ramp: the robot turns in place at its goal, and on a
+        // slope it slides (goal_ramp_clearance_m).
         if (!(distance_m[gi] < best) || !map.free(gi) || map.kind(gi) == CellKind::inclined_ramp ||
-            !map.level_round(gi)) {
+            !map.level_round(gi) || near_ramp[gi]) {
           continue;
         }
         // Unseen ground is looked at from seen ground: from within it the camera looks out,

@@ -33,6 +33,14 @@ struct FrontierParams {
   // with the start's corner never seen (88-113 cells of the reachable floor unknown). On by
   // default since session 24 (`rescue mission --no-look-at-start`: off): README "Exploration".
   bool assumed_is_frontier = true;
+  // No goal within this of an inclined-ramp cell that rises (TraversabilityMap::ramp_rises;
+  // not a platform's edge the network labels ramp): the robot stops within 0.15 m of its goal
+  // and turns in place there, and a skid-steer robot turning with two wheels on a slope
+  // slides down it unseen by its odometry (the small arena: goals on the platform's edge at
+  // the east ramp's top, then 0.2 m of drift each 10 s of turns and tilt reflexes there, and
+  // the robot off the ramp's side in 3 of 12 explorations). Half the chassis' length plus
+  // the goal tolerance; 0: only the ramp's own cells.
+  double goal_ramp_clearance_m = 0.45;
 };
 
 struct FrontierCluster {

@@ -158,7 +158,7 @@ bool TraversabilityMap::at_drop(int x, int y, const std::vector<float>& median) 
            (kind_[beside] == CellKind::flat_ramp && median[beside] > params_.max_step_m));
       if (params_.ramp_sides_are_drops && ramp_i != ramp_j && step > 0.5 * spec_.resolution_m &&
           !platform_top && ramp_cells_round(ramp) >= 6 && ramp_rises(ramp) &&
-          !along_slope(ramp, dx[k], dy[k])) {
+          !along_slope(ramp, Eigen::Vector2d(dx[k], dy[k]))) {
         return true;
       }
     } else if (kind_[j] == CellKind::unknown && median[i] > params_.max_step_m &&
@@ -459,7 +459,7 @@ bool TraversabilityMap::level_across(size_t i, const Eigen::Vector2d& offset_m) 
   return true;
 }
 
-bool TraversabilityMap::along_slope(size_t i, int dx, int dy) const {
+bool TraversabilityMap::along_slope(size_t i, const Eigen::Vector2d& move) const {
   if (kind_[i] != CellKind::inclined_ramp) return true;
   // Level ground the network took for a ramp (a platform's top often is): any direction.
   if (params_.fitted_ramp_slopes && !ramp_rises(i)) return true;
@@ -470,7 +470,7 @@ bool TraversabilityMap::along_slope(size_t i, int dx, int dy) const {
   // taking only the move nearest that closed the way onto the platform.
   if (params_.fitted_ramp_slopes && g.norm() < 0.5 * spec_.resolution_m) return true;
   if (g.norm() < 1e-6) return false;  // a ramp cell whose slope cannot be told: not driven
-  const double cos_angle = std::abs(g.x() * dx + g.y() * dy) / (g.norm() * std::hypot(dx, dy));
+  const double cos_angle = std::abs(g.dot(move)) / (g.norm() * move.norm());
   // Fitted, only the move nearest the slope: a diagonal step on a ramp turns the robot there, and
   // a skid-steer robot turning on a slope slides down it (the small arena, seed 3: it fell over
   // the platform's edge 0.54 m from where its odometry put it).
@@ -573,7 +573,7 @@ void TraversabilityMap::for_each_move(size_t i, Visit&& visit) const {
       if (diagonal && (blocked_[index({x + dx, y})] || blocked_[index({x, y + dy})])) continue;
       if (params_.level_wheels_on_paths &&
           (!level_across(j, Eigen::Vector2d(-dy, dx).normalized() * params_.half_track_m) ||
-           !along_slope(j, dx, dy) || !along_slope(i, dx, dy))) {
+           !along_slope(j, Eigen::Vector2d(dx, dy)) || !along_slope(i, Eigen::Vector2d(dx, dy)))) {
         continue;
       }
       double length = spec_.resolution_m * (diagonal ? std::sqrt(2.0) : 1.0);
@@ -596,8 +596,18 @@ bool TraversabilityMap::segment_drivable(const Eigen::Vector2d& a_m,
   const int n = std::max(1, int(std::ceil(length / (0.25 * spec_.resolution_m))));
   constexpr size_t kNone = std::numeric_limits<size_t>::max();
   size_t previous[2] = {kNone, kNone};
+  size_t previous_centre = kNone;
   for (int s = 0; s <= n; ++s) {
     const Eigen::Vector2d p = a_m + d * (double(s) / n);
+    // With level wheels, a straight leg over an inclined ramp runs up or down it as a path's
+    // moves do: a leg from the ramp's foot to a point past its top cut across it diagonally,
+    // the robot rolled 12 deg, and its tilt reflex backed it off the ramp's side (the small
+    // arena, 2 of 12 explorations).
+    const size_t centre = index(cell_of(p));  // segment_free: inside the map
+    if (params_.level_wheels_on_paths && centre != previous_centre && !along_slope(centre, d)) {
+      return false;
+    }
+    previous_centre = centre;
     size_t wheel[2];
     for (int w = 0; w < 2; ++w) {
       const Eigen::Vector2i c =

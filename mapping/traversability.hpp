@@ -56,9 +56,10 @@ struct TraversabilityParams {
   // not turn there), and ramp cells whose cells within 0.3 m span less than half a voxel layer
   // taken for level ground (any move); off: the difference of two cells 0.3 m either way,
   // which turns 45 deg across a voxel layer's ragged edge (no path up the large arena's
-  // corridor bridge; `rescue mission --fitted-ramp-slopes`). Off by default: the small arena's
-  // explorations do worse with it (README "Exploration").
-  bool fitted_ramp_slopes = false;
+  // corridor bridge). On by default since session 26, once exploration goals kept off the
+  // ramps' raised part (FrontierParams::goal_ramp_clearance_m) ended the small arena's
+  // tip-overs with it (`rescue mission --no-fitted-ramp-slopes`: off; README "Exploration").
+  bool fitted_ramp_slopes = true;
   // Inclined-ramp cells on level ground at the floor's height (at most max_step_m above z = 0)
   // are floor: the walkable cells within 3 cells either way, some on each of the four sides, lie in
   // the cell's own voxel layer, all but level_ramp_outliers of them (noise). A ramp's 7 x 7
@@ -191,6 +192,12 @@ class TraversabilityMap {
   std::vector<std::uint8_t> drops() const;
   // The kind of surface under a point (unknown outside the map).
   CellKind kind_at(const Eigen::Vector2d& p_m) const;
+  // Ramp cell i's surroundings rise a voxel layer (a robot there stands on a slope): its
+  // slope_of rises more than half a layer over 0.6 m; with fitted_ramp_slopes, the cells of its
+  // kind within 3 cells either way span more than half a layer (the fitted plane is flattened
+  // where a ramp's top meets a platform labelled ramp too; the span is not. Measured: no
+  // exploration's tip-over was this rule's). A platform's edges the network labels ramp do not.
+  bool ramp_rises(size_t i) const;
 
   // True when the robot can drive straight from a to b: every cell the segment passes (sampled
   // every quarter cell) is free and no two consecutive samples differ by more than max_step_m.
@@ -198,7 +205,9 @@ class TraversabilityMap {
   // True when the robot's body can follow a to b: the centre line is free (segment_free) and
   // each wheel line (half_track_m to either side) crosses no obstacle cell and no step over
   // max_step_m along it or between the two sides (a robot with one side on a ramp's edge and
-  // the other below rolls over); unknown cells under a wheel are passed over.
+  // the other below rolls over); unknown cells under a wheel are passed over. With
+  // level_wheels_on_paths, over inclined ramps the segment runs along the slope, as the paths'
+  // moves there do.
   bool segment_drivable(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const;
   // Length of the shortest 8-connected path between the cells of a and b over free cells with
   // steps of at most max_step_m (Dijkstra); a negative value when there is none.
@@ -227,18 +236,13 @@ class TraversabilityMap {
   // The ground at offset_m (world, from cell i's centre) and its opposite is no obstacle and,
   // where walkable, within max_step_m of i's surface.
   bool level_across(size_t i, const Eigen::Vector2d& offset_m) const;
-  // Off inclined ramps always; on one, when the move (dx, dy) runs within 30 degrees of the
+  // Off inclined ramps always; on one, when the move (any length) runs within 30 degrees of the
   // slope, up or down: a ramp is driven straight, never across. With fitted_ramp_slopes within
   // 22.5 degrees (the one of the 8 moves nearest the slope), and ramp cells that do not rise
   // (ramp_rises) or whose fitted slope rises less than half a voxel layer over 0.6 m (a
   // platform's edge labelled ramp past a ramp's top: its slope's direction is the noise of
   // the layers' ragged edges) are level ground: any move.
-  bool along_slope(size_t i, int dx, int dy) const;
-  // Ramp cell i's surroundings rise a voxel layer: its slope_of rises more than half a layer
-  // over 0.6 m; with fitted_ramp_slopes, the cells of its kind within 3 cells either way span
-  // more than half a layer (the fitted plane is flattened where a ramp's top meets a platform
-  // labelled ramp too; the span is not. Measured: no exploration's tip-over was this rule's).
-  bool ramp_rises(size_t i) const;
+  bool along_slope(size_t i, const Eigen::Vector2d& move) const;
   // The rise of the surface over 3 cells either way of cell i, in x and in y (m): the
   // difference of the walkable cells there (a component 0 where one is not walkable), or with
   // fitted_ramp_slopes from the plane fitted to the cells of its kind round it (zero where too

@@ -48,7 +48,7 @@ grep -q -- "--explore: exploration plans on the metric and semantic maps" "$work
 # An exploration stopped by --max-time still draws the explorer's map: a PNG as wide against
 # its height as the 6 x 4 m arena.
 expect_exit 3 "an exploration stopped by --max-time" "$rescue" mission --explore --max-time 20 \
-  --no-level-ramps-are-floor --out "$work/explore"
+  --no-level-ramps-are-floor --no-fitted-ramp-slopes --out "$work/explore"
 [[ $(field "$work/explore/small_6x4/report.json" "['stop_reason']") == timed_out ]] ||
   fail "exploration stop: $(field "$work/explore/small_6x4/report.json" "['stop_reason']")"
 python3 - "$work/explore/small_6x4/exploration_map.png" <<'PY' || fail "exploration_map.png"

@@ -87,6 +87,56 @@ TEST(Frontiers, ThePathCostPowerPutsANearSmallFrontierBeforeAFarLargeOne) {
   }
 }
 
+TEST(Frontiers, NoGoalStandsWithinTheRampClearanceOfAnInclinedRamp) {
+  // The room of the first test with a 0.4 x 0.6 m patch of ramp cells where its nearest goal
+  // would be (x 1.2-1.6, y 1.2-1.8), rising 3 cm a cell eastwards: the robot turns in place at
+  // a goal, and beside a ramp two of its wheels stand on the slope.
+  const CellSpec spec = room_spec(60, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 30; ++x) {
+      const bool ramp = x >= 12 && x < 16 && y >= 12 && y < 18;
+      kind[size_t(y) * 60 + size_t(x)] = ramp ? CellKind::inclined_ramp : CellKind::floor;
+      if (ramp) z[size_t(y) * 60 + size_t(x)] = 0.02f + 0.03f * float(x - 12);
+    }
+  }
+  TraversabilityParams rules;
+  rules.level_ramps_are_floor = false;
+  const TraversabilityMap map(spec, kind, z, rules);
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of({0.55, 1.45}))});
+  const auto nearest_ramp_m = [&](const Eigen::Vector2d& p) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < kind.size(); ++i)
+      if (kind[i] == CellKind::inclined_ramp)
+        nearest = std::min(nearest, (map.centre_of(i) - p).norm());
+    return nearest;
+  };
+  for (const double clearance : {0.0, 0.45}) {
+    FrontierParams params;
+    params.goal_ramp_clearance_m = clearance;
+    std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+    ASSERT_EQ(clusters.size(), 1u);
+    score_frontiers(map, dist, params, clusters);
+    ASSERT_NE(clusters[0].goal_cell, SIZE_MAX);
+    const double ramp_m = nearest_ramp_m(map.centre_of(clusters[0].goal_cell));
+    if (clearance == 0.0) {
+      EXPECT_LT(ramp_m, 0.45) << "the nearest goal is beside the ramp";
+    } else {
+      EXPECT_GT(ramp_m, clearance);
+    }
+  }
+  // A patch of ramp labels on level ground (a platform's edge the network took for a ramp)
+  // keeps no goal off: the robot stands level there.
+  const TraversabilityMap level = map_of(spec, kind);
+  std::vector<FrontierCluster> clusters = find_frontiers(level, FrontierParams{});
+  ASSERT_EQ(clusters.size(), 1u);
+  score_frontiers(level, level.distances_from({level.index(level.cell_of({0.55, 1.45}))}),
+                  FrontierParams{}, clusters);
+  ASSERT_NE(clusters[0].goal_cell, SIZE_MAX);
+  EXPECT_LT(nearest_ramp_m(level.centre_of(clusters[0].goal_cell)), 0.45);
+}
+
 TEST(Frontiers, SmallAndIgnoredAndHiddenFrontiersAreLeftOut) {
   const CellSpec spec = room_spec(60, 30);
   std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);

@@ -452,6 +452,7 @@ TEST(Traversability, ARampsSideIsADropOnlyWhereItStandsALayerAboveTheFloor) {
     }
   }
   TraversabilityParams params;
+  params.fitted_ramp_slopes = false;  // the two cells' difference first
   const TraversabilityMap plain(spec, kind, z, params);
   params.ramp_sides_are_drops = true;
   const TraversabilityMap sides(spec, kind, z, params);
@@ -508,6 +509,7 @@ TEST(Traversability, LevelGroundLabelledRampIsFloorAndARampStaysARamp) {
   params.level_wheels_on_paths = true;
   params.ramp_sides_are_drops = true;
   params.level_ramps_are_floor = false;
+  params.fitted_ramp_slopes = false;  // fitted, a level patch is level ground anyway
   const TraversabilityMap labels(spec, kind, z, params);
   params.level_ramps_are_floor = true;
   const TraversabilityMap level(spec, kind, z, params);
@@ -587,6 +589,7 @@ TEST(Traversability, APathRunsUpARampWhoseLayersHaveRaggedEdges) {
   TraversabilityParams params;
   params.level_wheels_on_paths = true;
   params.ramp_sides_are_drops = true;
+  params.fitted_ramp_slopes = false;  // the two cells' difference
   const TraversabilityMap differences(spec, kind, z, params);
   EXPECT_LT(differences.shortest_path_m({0.5, 1.5}, {3.5, 1.5}), 0.0);  // the defect
   params.fitted_ramp_slopes = true;
@@ -666,6 +669,7 @@ TEST(Traversability, WhereARampMeetsAPlatformInTwoLayersThePathRunsOn) {
   TraversabilityParams params;
   params.level_wheels_on_paths = true;
   params.ramp_sides_are_drops = true;
+  params.fitted_ramp_slopes = false;  // the two cells' difference
   const TraversabilityMap differences(spec, kind, z, params);
   EXPECT_LT(differences.shortest_path_m({0.5, 1.5}, {4.5, 1.5}), 0.0);
   params.fitted_ramp_slopes = true;
@@ -714,6 +718,33 @@ TEST(Traversability, OnARampFittedPathsTakeOnlyTheMoveNearestItsSlope) {
   }
   EXPECT_EQ(axis, cells);
   EXPECT_EQ(diagonal, 0);
+}
+
+// A straight leg over a ramp runs along its slope as the paths' moves do (level wheels on
+// paths): the explorer's legs cut from a ramp's foot to a point past its top diagonally, and the
+// robot rolled 12 deg there. The graph's edges (no level-wheel rule) are not held to it.
+TEST(Traversability, AStraightLegOverARampRunsAlongItsSlope) {
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(30, 30);
+  const double grade = std::tan(deg_to_rad(15.8));
+  std::vector<float> z(spec.cell_count());
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::inclined_ramp);
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 30; ++x) z[size_t(y) * 30 + size_t(x)] = float(grade * 0.1 * y);
+  }
+  TraversabilityParams params;
+  TraversabilityMap graph(spec, kind, z, params);
+  graph.update_margins();
+  params.level_wheels_on_paths = true;
+  TraversabilityMap paths(spec, kind, z, params);
+  paths.update_margins();
+  const Eigen::Vector2d foot(1.5, 0.8);
+  for (const double off_deg : {0.0, 10.0, 40.0}) {
+    const double a = deg_to_rad(off_deg);
+    const Eigen::Vector2d end = foot + 1.2 * Eigen::Vector2d(std::sin(a), std::cos(a));
+    EXPECT_TRUE(graph.segment_drivable(foot, end)) << off_deg;
+    EXPECT_EQ(paths.segment_drivable(foot, end), off_deg < 22.5) << off_deg;
+  }
 }
 
 // Integrates a unicycle under the navigator's commands; returns the end pose.

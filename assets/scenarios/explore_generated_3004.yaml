@@ -12,7 +12,8 @@ expect:
   # Session 25 (the odometry's heading kept through turns on ramps, one-cell cracks filled):
   # `explored` at 251 s with 0.73; seeds 1-4 (scripts/eval-explore) 0.73 / 0.76 / 0.87 (min /
   # median / max) and 4, 4, 3, 4 victims, against 0.75 / 0.81 / 0.90 and 4 of 4 each with
-  # session 24's code.
+  # session 24's code. Session 26 (fitted ramp slopes, goals off the slopes): `explored` at
+  # 251 s with 0.73 and 4 victims (2 false), seed 1 only.
   - exploration.coverage >= 0.7
   - victims.found >= 4
   - victims.false_victims <= 4
