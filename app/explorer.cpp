@@ -518,9 +518,7 @@ Twist Explorer::command(const Pose2& pose, double t_s, double pitch_rad, double 
         // tilt reflex and the robot off the ramp's side in 2 of 12 explorations). It drives on
         // down the path, and takes the next target at the next refresh off the slope.
         const Eigen::Vector2i here = map_->cell_of(p);
-        const bool on_slope = map_->contains(here) &&
-                              map_->kind(map_->index(here)) == CellKind::inclined_ramp &&
-                              map_->ramp_rises(map_->index(here));
+        const bool on_slope = map_->contains(here) && map_->ramp_rises(map_->index(here));
         if (!on_slope && (lead_target_ ? !lead_still_open() : !target_still_open())) {
           // Seen on the way: on to the next one.
           if (targets_.size() && targets_.back().outcome == "running")

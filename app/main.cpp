@@ -159,8 +159,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   mission_cmd
       ->add_option("--goal-ramp-clearance", mission.exploration.frontiers.goal_ramp_clearance_m,
-                   "No exploration goal within this of an inclined ramp (m; 0: off the ramp "
-                   "only; FrontierParams)")
+                   "No exploration goal within this of an inclined ramp's rising cells (m, in "
+                   "whole cells; 0: off the ramp only; FrontierParams)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   mission_cmd

@@ -103,17 +103,16 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
       if (d2 >= r_min * r_min && d2 <= r_max * r_max) ring.emplace_back(dx, dy);
     }
   }
-  // Cells within goal_ramp_clearance_m of a rising inclined-ramp cell (centre to centre).
+  // Cells within goal_ramp_clearance_m of a rising inclined-ramp cell, in whole cells (0.45 m:
+  // 4 cells, so 0.4 m centre to centre).
   std::vector<std::uint8_t> near_ramp(spec.cell_count(), 0);
   const int reach = int(std::floor(params.goal_ramp_clearance_m / spec.resolution_m + 1e-9));
+  const std::vector<Eigen::Vector2i> round = cell_disc(reach);
   for (size_t i = 0; reach > 0 && i < near_ramp.size(); ++i) {
-    if (map.kind(i) != CellKind::inclined_ramp || !map.ramp_rises(i)) continue;
-    const Eigen::Vector2i c = map.cell_at(i);
-    for (int dy = -reach; dy <= reach; ++dy) {
-      for (int dx = -reach; dx <= reach; ++dx) {
-        const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
-        if (dx * dx + dy * dy <= reach * reach && map.contains(q)) near_ramp[map.index(q)] = 1;
-      }
+    if (!map.ramp_rises(i)) continue;
+    for (const Eigen::Vector2i& d : round) {
+      const Eigen::Vector2i q = map.cell_at(i) + d;
+      if (map.contains(q)) near_ramp[map.index(q)] = 1;
     }
   }
   for (FrontierCluster& cluster : clusters) {

@@ -39,7 +39,8 @@ struct FrontierParams {
   // slides down it unseen by its odometry (the small arena: goals on the platform's edge at
   // the east ramp's top, then 0.2 m of drift each 10 s of turns and tilt reflexes there, and
   // the robot off the ramp's side in 3 of 12 explorations). Half the chassis' length plus
-  // the goal tolerance; 0: only the ramp's own cells.
+  // the goal tolerance, taken in whole cells (0.45 m on the 0.1 m grid: cells whose centres
+  // lie within 0.4 m); 0: only the ramp's own cells.
   double goal_ramp_clearance_m = 0.45;
 };
 

@@ -12,10 +12,7 @@
 
 namespace rescue {
 
-namespace {
-
-// Cell offsets within a radius (cells), for inflating.
-std::vector<Eigen::Vector2i> disc(double radius_cells) {
+std::vector<Eigen::Vector2i> cell_disc(double radius_cells) {
   std::vector<Eigen::Vector2i> offsets;
   const int r = int(std::ceil(radius_cells));
   for (int dy = -r; dy <= r; ++dy) {
@@ -25,8 +22,6 @@ std::vector<Eigen::Vector2i> disc(double radius_cells) {
   }
   return offsets;
 }
-
-}  // namespace
 
 CellSpec cells_of(const GridSpec& grid) {
   CellSpec spec;
@@ -184,10 +179,10 @@ std::vector<std::uint8_t> TraversabilityMap::drops() const {
 void TraversabilityMap::update_margins() {
   blocked_.assign(spec_.cell_count(), 0);
   const std::vector<std::uint8_t> drop = drops();
-  const auto obstacle_disc = disc(params_.robot_radius_m / spec_.resolution_m);
-  const auto unknown_disc = disc(params_.unknown_radius_m / spec_.resolution_m);
+  const auto obstacle_disc = cell_disc(params_.robot_radius_m / spec_.resolution_m);
+  const auto unknown_disc = cell_disc(params_.unknown_radius_m / spec_.resolution_m);
   const bool clearance = params_.clearance_cost_m > 0.0;
-  const auto clearance_disc = disc(params_.clearance_cost_m / spec_.resolution_m);
+  const auto clearance_disc = cell_disc(params_.clearance_cost_m / spec_.resolution_m);
   clearance_.assign(clearance ? spec_.cell_count() : 0, float(params_.clearance_cost_m));
   for (int y = 0; y < spec_.dims.y(); ++y) {
     for (int x = 0; x < spec_.dims.x(); ++x) {
@@ -220,7 +215,7 @@ void TraversabilityMap::update_margins() {
 }
 
 void TraversabilityMap::mark_driven(const std::vector<Eigen::Vector3d>& track_m, double radius_m) {
-  const auto offsets = disc(radius_m / spec_.resolution_m);
+  const auto offsets = cell_disc(radius_m / spec_.resolution_m);
   for (const Eigen::Vector3d& p : track_m) {
     const Eigen::Vector2i c = cell_of(p.head<2>());
     for (const Eigen::Vector2i& d : offsets) {
@@ -278,7 +273,7 @@ void TraversabilityMap::assume_floor(const std::vector<size_t>& cells, double z_
 
 void TraversabilityMap::mark_obstacle(const Eigen::Vector2d& p_m, double radius_m) {
   const Eigen::Vector2i c = cell_of(p_m);
-  for (const Eigen::Vector2i& d : disc(radius_m / spec_.resolution_m)) {
+  for (const Eigen::Vector2i& d : cell_disc(radius_m / spec_.resolution_m)) {
     if (!contains(c + d)) continue;
     kind_[index(c + d)] = CellKind::obstacle;
     if (!unseen_.empty()) unseen_[index(c + d)] = 0;
@@ -478,6 +473,7 @@ bool TraversabilityMap::along_slope(size_t i, const Eigen::Vector2d& move) const
 }
 
 bool TraversabilityMap::ramp_rises(size_t i) const {
+  if (kind_[i] != CellKind::inclined_ramp) return false;
   const double half_layer = 0.5 * spec_.resolution_m;
   if (!params_.fitted_ramp_slopes) return slope_of(i).norm() > half_layer;
   const Eigen::Vector2i cell = cell_at(i);

@@ -93,6 +93,9 @@ struct CellSpec {
 // The cells of a grid's x, y layers (the metric map's columns).
 CellSpec cells_of(const GridSpec& grid);
 
+// Cell offsets within a radius (cells, centre to centre), for inflating.
+std::vector<Eigen::Vector2i> cell_disc(double radius_cells);
+
 class TraversabilityMap {
  public:
   // `kind` and `surface_z_m` per cell, x fastest; computes the inflated blocked mask.
@@ -192,7 +195,8 @@ class TraversabilityMap {
   std::vector<std::uint8_t> drops() const;
   // The kind of surface under a point (unknown outside the map).
   CellKind kind_at(const Eigen::Vector2d& p_m) const;
-  // Ramp cell i's surroundings rise a voxel layer (a robot there stands on a slope): its
+  // Cell i is an inclined-ramp cell whose surroundings rise a voxel layer (a robot there
+  // stands on a slope; false for any other cell): its
   // slope_of rises more than half a layer over 0.6 m; with fitted_ramp_slopes, the cells of its
   // kind within 3 cells either way span more than half a layer (the fitted plane is flattened
   // where a ramp's top meets a platform labelled ramp too; the span is not. Measured: no
