@@ -152,6 +152,7 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
   if (boxed_in() && !narrow_ && options_.narrow_escape) return false;
   most_reachable_m2_ = std::max(most_reachable_m2_, reachable_area_m2_);
   score_frontiers(*map_, dist, options_.frontiers, clusters_);
+  add_turn_costs(*map_, dist, previous, p, pose.yaw_rad, options_.frontiers, clusters_);
   const int r = int(std::ceil(options_.give_up_radius_m / map_->spec().resolution_m));
   for (const FrontierCluster& c : clusters_) {
     if (c.goal_cell == kNone) break;  // the unreachable ones come last

@@ -148,6 +148,11 @@ int main(int argc, char** argv) {
                         mission.exploration.frontiers.assumed_is_frontier,
                         "The ground round the start the camera has not seen is a frontier too "
                         "(default; FrontierParams)");
+  mission_cmd->add_flag("--goals-by-view,!--no-goals-by-view",
+                        mission.exploration.frontiers.goals_by_view,
+                        "A frontier's goal is the one whose look sees the most of it per metre "
+                        "of path, heights and the camera's view taken in (default; off: the "
+                        "nearest goal; FrontierParams)");
   mission_cmd->add_flag("--narrow-to-finish", mission.exploration.narrow_to_finish,
                         "With no frontier left in reach, plan to one the body's margins reach "
                         "(ExplorationOptions)");
@@ -156,6 +161,12 @@ int main(int argc, char** argv) {
           "--frontier-path-power", mission.exploration.frontiers.path_cost_power,
           "A frontier's score is its gain over (path + 1 m) to this power (FrontierParams)")
       ->check(CLI::Range(1.0, 4.0))
+      ->capture_default_str();
+  mission_cmd
+      ->add_option("--turn-cost", mission.exploration.frontiers.turn_cost_m_per_rad,
+                   "A target's turns in place count as this much path per radian in its "
+                   "frontier's score (m; 0: the path alone; FrontierParams)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   mission_cmd
       ->add_option("--goal-ramp-clearance", mission.exploration.frontiers.goal_ramp_clearance_m,

@@ -61,6 +61,8 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"fitted-ramp-slopes", t.fitted_ramp_slopes},
           {"level-ramps-are-floor", t.level_ramps_are_floor},
           {"look-at-start", o.exploration.frontiers.assumed_is_frontier},
+          {"goals-by-view", o.exploration.frontiers.goals_by_view},
+          {"turn-cost", o.exploration.frontiers.turn_cost_m_per_rad},
           {"narrow-to-finish", o.exploration.narrow_to_finish},
           {"frontier-path-power", o.exploration.frontiers.path_cost_power},
           {"goal-ramp-clearance", o.exploration.frontiers.goal_ramp_clearance_m},
@@ -893,9 +895,21 @@ MissionResult run_mission(const MissionOptions& options) {
           TraversabilityMap::from_maps(mapper->grid(), filled, options.topology.traversability);
       size_t unknown = 0, obstacle = 0;
       reachable->missing(seen, unknown, obstacle);
+      // Where the unseen floor lies: the ten largest patches (cells, world centroid and bounds).
+      nlohmann::json regions = nlohmann::json::array();
+      for (const ReachableFloor::MissingRegion& g : reachable->missing_regions(seen)) {
+        if (regions.size() == 10) break;
+        regions.push_back({{"cells", g.cells},
+                           {"unknown", g.unknown},
+                           {"obstacle", g.obstacle},
+                           {"centroid_m", {g.centroid_m.x(), g.centroid_m.y()}},
+                           {"min_m", {g.min_m.x(), g.min_m.y()}},
+                           {"max_m", {g.max_m.x(), g.max_m.y()}}});
+      }
       r["coverage"] = {{"reachable_floor_m2", reachable->area_m2()},
                        {"observed_share", reachable->observed_share(seen)},
                        {"missing_cells", {{"unknown", unknown}, {"obstacle", obstacle}}},
+                       {"missing_regions", regions},
                        {"mapping_distance_m", mapping_distance_m},
                        {"mapping_time_s", mapping_sim_s}};
       if (explore) record_coverage(seen, mapping_sim_s, mapping_distance_m);

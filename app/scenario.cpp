@@ -301,6 +301,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
         exploration.boolean_or("level_ramps_are_floor", t.level_ramps_are_floor);
     FrontierParams& f = m.exploration.frontiers;
     f.assumed_is_frontier = exploration.boolean_or("look_at_start", f.assumed_is_frontier);
+    f.goals_by_view = exploration.boolean_or("goals_by_view", f.goals_by_view);
+    f.turn_cost_m_per_rad = exploration.non_negative_or("turn_cost_m", f.turn_cost_m_per_rad);
     m.exploration.narrow_to_finish =
         exploration.boolean_or("narrow_to_finish", m.exploration.narrow_to_finish);
     m.exploration.second_looks = exploration.boolean_or("second_looks", m.exploration.second_looks);

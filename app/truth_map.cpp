@@ -144,7 +144,7 @@ bool crosses_true_wall(const ArenaModel& model, const Eigen::Vector2d& a_m,
 
 ReachableFloor::ReachableFloor(const ArenaModel& model, const CellSpec& spec,
                                const TraversabilityParams& body, const Eigen::Vector2d& start_m)
-    : resolution_m_(spec.resolution_m) {
+    : spec_(spec) {
   const TraversabilityMap truth = true_traversability(model, spec, body);
   Eigen::Vector2d start = start_m;
   if (!truth.free_at(start)) truth.nearest_free(start_m, 0.5, start);
@@ -161,6 +161,50 @@ void ReachableFloor::missing(const TraversabilityMap& map, size_t& unknown,
     unknown += map.kind(i) == CellKind::unknown;
     obstacle += map.kind(i) == CellKind::obstacle;
   }
+}
+
+std::vector<ReachableFloor::MissingRegion> ReachableFloor::missing_regions(
+    const TraversabilityMap& map) const {
+  // 0: not a missing cell, 1: missing and not yet clustered, 2: clustered.
+  std::vector<std::uint8_t> state(spec_.cell_count(), 0);
+  for (const size_t i : cells_) {
+    if (!walkable(map.kind(i))) state[i] = 1;
+  }
+  std::vector<MissingRegion> regions;
+  std::vector<size_t> stack;
+  for (const size_t start : cells_) {
+    if (state[start] != 1) continue;
+    MissingRegion region;
+    region.min_m = region.max_m = map.centre_of(map.cell_at(start));
+    state[start] = 2;
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const size_t i = stack.back();
+      stack.pop_back();
+      const Eigen::Vector2i c = map.cell_at(i);
+      const Eigen::Vector2d m = map.centre_of(c);
+      ++region.cells;
+      region.unknown += map.kind(i) == CellKind::unknown;
+      region.obstacle += map.kind(i) == CellKind::obstacle;
+      region.centroid_m += m;
+      region.min_m = region.min_m.cwiseMin(m);
+      region.max_m = region.max_m.cwiseMax(m);
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
+          if (!map.contains(q) || state[map.index(q)] != 1) continue;
+          state[map.index(q)] = 2;
+          stack.push_back(map.index(q));
+        }
+      }
+    }
+    region.centroid_m /= double(region.cells);
+    regions.push_back(region);
+  }
+  std::stable_sort(
+      regions.begin(), regions.end(),
+      [](const MissingRegion& a, const MissingRegion& b) { return a.cells > b.cells; });
+  return regions;
 }
 
 double ReachableFloor::observed_share(const TraversabilityMap& map) const {

@@ -25,15 +25,23 @@ class ReachableFloor {
   ReachableFloor(const ArenaModel& model, const CellSpec& spec, const TraversabilityParams& body,
                  const Eigen::Vector2d& start_m);
   size_t cells() const { return cells_.size(); }
-  double area_m2() const { return double(cells_.size()) * resolution_m_ * resolution_m_; }
+  double area_m2() const { return double(cells_.size()) * spec_.resolution_m * spec_.resolution_m; }
   // The share (0 to 1) of those cells where `map` (on the same cells) knows a walkable surface.
   double observed_share(const TraversabilityMap& map) const;
   // Of the cells not observed, how many the map holds as unknown and as obstacles.
   void missing(const TraversabilityMap& map, size_t& unknown, size_t& obstacle) const;
+  // The cells not observed, clustered 8-connected, largest first: where an exploration left
+  // reachable floor unseen.
+  struct MissingRegion {
+    size_t cells = 0, unknown = 0, obstacle = 0;
+    Eigen::Vector2d centroid_m{0.0, 0.0};
+    Eigen::Vector2d min_m{0.0, 0.0}, max_m{0.0, 0.0};  // the cells' centres' bounds
+  };
+  std::vector<MissingRegion> missing_regions(const TraversabilityMap& map) const;
 
  private:
   std::vector<size_t> cells_;
-  double resolution_m_;
+  CellSpec spec_;
 };
 
 // True when the segment a-b (world, m) crosses a true wall's footprint.

@@ -8,18 +8,57 @@ namespace rescue {
 
 namespace {
 
-// True when no obstacle cell lies on the straight line between two cell centres (the camera
-// at a would see b, walls being the only thing the map knows to hide the ground).
-bool in_sight(const TraversabilityMap& map, const Eigen::Vector2d& a_m,
-              const Eigen::Vector2d& b_m) {
-  const double step = 0.5 * map.spec().resolution_m;
+// A known surface this far above the line of sight hides what lies behind it (the surfaces'
+// noise is a centimetre or two).
+constexpr double kSightToleranceM = 0.03;
+
+// True when the camera standing on cell a would see cell b's surface: no obstacle cell on the
+// straight line between their centres and, with `heights`, no known surface above the line
+// from the camera (camera_forward_m towards b, camera_height_m over a's surface) to b's
+// surface: a platform's edge hides the floor beside it.
+bool in_sight(const TraversabilityMap& map, size_t a, size_t b, const FrontierParams& params,
+              bool heights) {
+  const Eigen::Vector2d b_m = map.centre_of(map.cell_at(b));
+  Eigen::Vector2d a_m = map.centre_of(map.cell_at(a));
+  if (heights && (b_m - a_m).norm() > params.camera_forward_m) {
+    a_m += params.camera_forward_m * (b_m - a_m).normalized();
+  }
+  const double za = map.surface_z_m(a) + params.camera_height_m, zb = map.surface_z_m(b);
+  // Quarter-cell steps; a surface is held against the line's height a step on (the line
+  // falls towards a lower target, and a cell's surface spans the whole cell).
+  const double step = (heights ? 0.25 : 0.5) * map.spec().resolution_m;
   const int n = std::max(1, int(std::ceil((b_m - a_m).norm() / step)));
   for (int s = 1; s < n; ++s) {
-    const Eigen::Vector2i c = map.cell_of(a_m + (b_m - a_m) * (double(s) / n));
-    if (map.contains(c) && map.kind(map.index(c)) == CellKind::obstacle) return false;
+    const double t = double(s) / n;
+    const Eigen::Vector2i c = map.cell_of(a_m + (b_m - a_m) * t);
+    if (!map.contains(c)) continue;
+    const size_t i = map.index(c);
+    if (map.kind(i) == CellKind::obstacle) return false;
+    const double line_z = za + (zb - za) * std::min(1.0, t + 1.0 / n);
+    if (heights && i != b && walkable(map.kind(i)) &&
+        map.surface_z_m(i) > line_z + kSightToleranceM) {
+      return false;
+    }
   }
   return true;
 }
+
+// The nearest ground the camera on cell g sees at cell c's height (m from g's centre).
+double near_limit_m(const TraversabilityMap& map, size_t g, size_t c,
+                    const FrontierParams& params) {
+  const double below = double(map.surface_z_m(g)) - double(map.surface_z_m(c));
+  return params.view_min_m + std::max(0.0, below) * params.view_drop_ratio;
+}
+
+// Goals whose views are counted per cluster, nearest first (bounds the scoring's time: a
+// view counts up to 150 cells, each with a line of sight).
+constexpr int kMaxViewsCounted = 200;
+
+// One goal considered for a cluster: the goal cell, the frontier cell it faces, its path.
+struct GoalCandidate {
+  size_t goal, look_at;
+  double path_m;
+};
 
 }  // namespace
 
@@ -103,8 +142,8 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
       if (d2 >= r_min * r_min && d2 <= r_max * r_max) ring.emplace_back(dx, dy);
     }
   }
-  // Cells within goal_ramp_clearance_m of a rising inclined-ramp cell, in whole cells (0.45 m:
-  // 4 cells, so 0.4 m centre to centre).
+  // Cells within goal_ramp_clearance_m of a rising inclined-ramp cell, rounded down to whole
+  // cells (0.4 m on the 0.1 m grid: 4 cells).
   std::vector<std::uint8_t> near_ramp(spec.cell_count(), 0);
   const int reach = int(std::floor(params.goal_ramp_clearance_m / spec.resolution_m + 1e-9));
   const std::vector<Eigen::Vector2i> round = cell_disc(reach);
@@ -115,40 +154,124 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
       if (map.contains(q)) near_ramp[map.index(q)] = 1;
     }
   }
+  const bool by_view = params.goals_by_view;
+  const double cos_half = std::cos(params.view_half_angle_deg * M_PI / 180.0);
+  std::vector<GoalCandidate> candidates;
   for (FrontierCluster& cluster : clusters) {
     cluster.goal_cell = SIZE_MAX;
     cluster.score = 0.0;
-    double best = std::numeric_limits<double>::infinity();
     // At most about 60 of a long cluster's cells are tried: neighbouring cells share goals.
     const size_t stride = std::max<size_t>(1, cluster.cells.size() / 60);
+    candidates.clear();
     for (size_t k = 0; k < cluster.cells.size(); k += stride) {
       const size_t f = cluster.cells[k];
       const Eigen::Vector2i fc = map.cell_at(f);
-      const Eigen::Vector2d f_m = map.centre_of(fc);
       for (const Eigen::Vector2i& d : ring) {
         const Eigen::Vector2i g = fc + d;
         if (!map.contains(g)) continue;
         const size_t gi = map.index(g);
         // Not on or beside an inclined ramp: the robot turns in place at its goal, and on a
         // slope it slides (goal_ramp_clearance_m).
-        if (!(distance_m[gi] < best) || !map.free(gi) || map.kind(gi) == CellKind::inclined_ramp ||
-            !map.level_round(gi) || near_ramp[gi]) {
+        if (!std::isfinite(distance_m[gi]) || !map.free(gi) ||
+            map.kind(gi) == CellKind::inclined_ramp || !map.level_round(gi) || near_ramp[gi]) {
           continue;
         }
         // Unseen ground is looked at from seen ground: from within it the camera looks out,
         // and the cells nearer than its blind range stay unseen.
         if (params.assumed_is_frontier && map.assumed(f) && map.unseen(gi)) continue;
-        if (!in_sight(map, map.centre_of(g), f_m)) continue;
-        best = distance_m[gi];
-        cluster.goal_cell = gi;
-        cluster.look_at_m = f_m;
+        if (by_view &&
+            d.cast<double>().norm() * spec.resolution_m < near_limit_m(map, gi, f, params)) {
+          continue;
+        }
+        candidates.push_back({gi, f, distance_m[gi]});
       }
     }
+    std::stable_sort(
+        candidates.begin(), candidates.end(),
+        [](const GoalCandidate& a, const GoalCandidate& b) { return a.path_m < b.path_m; });
+    // Of the cluster's cells, at most about 150 are counted, each for the cells it stands for.
+    const size_t count_stride = std::max<size_t>(1, cluster.cells.size() / 150);
+    double best_value = -1.0, nearest_m = std::numeric_limits<double>::infinity();
+    int counted = 0;
+    for (const GoalCandidate& c : candidates) {
+      if (c.path_m > nearest_m + params.view_detour_m || counted == kMaxViewsCounted) break;
+      if (!in_sight(map, c.goal, c.look_at, params, by_view)) continue;
+      ++counted;
+      double value = 0.0;
+      if (by_view) {
+        nearest_m = std::min(nearest_m, c.path_m);
+        const Eigen::Vector2d g_m = map.centre_of(map.cell_at(c.goal));
+        const Eigen::Vector2d facing = (map.centre_of(map.cell_at(c.look_at)) - g_m).normalized();
+        double seen = 0.0;
+        for (size_t k = 0; k < cluster.cells.size(); k += count_stride) {
+          const size_t q = cluster.cells[k];
+          const Eigen::Vector2d to = map.centre_of(map.cell_at(q)) - g_m;
+          const double dist = to.norm();
+          if (q != c.look_at && (dist > params.view_far_m || to.dot(facing) < cos_half * dist ||
+                                 dist < near_limit_m(map, c.goal, q, params) ||
+                                 !in_sight(map, c.goal, q, params, true))) {
+            continue;
+          }
+          seen += double(count_stride);
+        }
+        value = seen / (c.path_m + params.cost_offset_m);
+      }
+      if (value > best_value) {
+        best_value = value;
+        cluster.goal_cell = c.goal;
+        cluster.look_at_m = map.centre_of(map.cell_at(c.look_at));
+        cluster.path_m = c.path_m;
+      }
+      if (!by_view) break;  // the nearest goal in sight
+    }
     if (cluster.goal_cell == SIZE_MAX) continue;
-    cluster.path_m = best;
+    const double best = cluster.path_m;
     const double gain =
         double(std::min<size_t>(cluster.cells.size(), size_t(params.gain_cap_cells)));
     cluster.score = gain / std::pow(best + params.cost_offset_m, params.path_cost_power);
+  }
+  std::stable_sort(
+      clusters.begin(), clusters.end(),
+      [](const FrontierCluster& a, const FrontierCluster& b) { return a.score > b.score; });
+}
+
+void add_turn_costs(const TraversabilityMap& map, const std::vector<double>& distance_m,
+                    const std::vector<size_t>& previous, const Eigen::Vector2d& robot_m,
+                    double yaw_rad, const FrontierParams& params,
+                    std::vector<FrontierCluster>& clusters) {
+  if (!(params.turn_cost_m_per_rad > 0.0)) return;
+  constexpr double kLegM = 0.5;  // the path's first and last stretch the turns are taken to
+  const auto turn = [](double from_rad, const Eigen::Vector2d& to) {
+    return std::abs(std::remainder(std::atan2(to.y(), to.x()) - from_rad, 2.0 * M_PI));
+  };
+  for (FrontierCluster& cluster : clusters) {
+    if (cluster.goal_cell == SIZE_MAX) continue;
+    const Eigen::Vector2d goal_m = map.centre_of(map.cell_at(cluster.goal_cell));
+    // Back along the path from the goal: the cell half a metre short of it and the one half
+    // a metre out from the robot.
+    Eigen::Vector2d before_goal_m = robot_m, first_m = goal_m;
+    bool before_set = false;
+    for (size_t i = cluster.goal_cell; i != SIZE_MAX; i = previous[i]) {
+      if (!before_set && distance_m[i] <= cluster.path_m - kLegM) {
+        before_goal_m = map.centre_of(map.cell_at(i));
+        before_set = true;
+      }
+      if (distance_m[i] >= std::min(kLegM, cluster.path_m)) first_m = map.centre_of(map.cell_at(i));
+    }
+    const Eigen::Vector2d face = cluster.look_at_m - goal_m;
+    double radians;
+    if ((first_m - robot_m).norm() < 0.5 * map.spec().resolution_m) {
+      radians = turn(yaw_rad, face);  // at the goal already: the turn to face the frontier
+    } else {
+      const Eigen::Vector2d arrive = goal_m - before_goal_m;
+      radians = turn(yaw_rad, first_m - robot_m) +
+                (arrive.norm() > 1e-9 ? turn(std::atan2(arrive.y(), arrive.x()), face) : 0.0);
+    }
+    const double gain =
+        double(std::min<size_t>(cluster.cells.size(), size_t(params.gain_cap_cells)));
+    cluster.score = gain / std::pow(cluster.path_m + params.cost_offset_m +
+                                        params.turn_cost_m_per_rad * radians,
+                                    params.path_cost_power);
   }
   std::stable_sort(
       clusters.begin(), clusters.end(),

@@ -38,10 +38,35 @@ struct FrontierParams {
   // and turns in place there, and a skid-steer robot turning with two wheels on a slope
   // slides down it unseen by its odometry (the small arena: goals on the platform's edge at
   // the east ramp's top, then 0.2 m of drift each 10 s of turns and tilt reflexes there, and
-  // the robot off the ramp's side in 3 of 12 explorations). Half the chassis' length plus
-  // the goal tolerance, taken in whole cells (0.45 m on the 0.1 m grid: cells whose centres
-  // lie within 0.4 m); 0: only the ramp's own cells.
-  double goal_ramp_clearance_m = 0.45;
+  // the robot off the ramp's side in 3 of 12 explorations). Half the robot's length over its
+  // wheels (0.25 m) plus the goal tolerance (0.15 m), rounded down to whole cells; 0: only
+  // the ramp's own cells.
+  double goal_ramp_clearance_m = 0.4;
+  // The camera, as the goals are chosen: ahead of the robot's centre, its height above the
+  // ground the robot stands on (the P3-AT's mount: 0.15 m ahead, 0.2 m above the chassis'
+  // centre, which is 0.175 m up), and how much farther
+  // out its lower edge meets ground that lies below the robot (1 / tan 30.5 deg: 8 deg of
+  // pitch and half of 45 deg of vertical view). A goal on a platform sees the floor beside it
+  // only past view_min_m plus 1.7 times the platform's height, and past the platform's edge.
+  double camera_forward_m = 0.15;
+  double camera_height_m = 0.375;
+  double view_drop_ratio = 1.7;
+  // Goals by what their look sees: of the goals from which some frontier cell is in view
+  // (whose paths are at most view_detour_m longer than the nearest one's), the one whose look
+  // sees the most cells of the cluster per metre of path (cells between the near limit and
+  // view_far_m, within view_half_angle_deg of the frontier cell it faces, nothing the map
+  // holds in between). Off: the nearest goal (till session 27), which looks at the near edge
+  // of a cluster; the start's blind round then stayed unseen in 5 of 12 explorations of the
+  // small arena (49-92 of its 1120 reachable cells: README "Exploration").
+  bool goals_by_view = true;
+  double view_detour_m = 1.5;
+  double view_far_m = 2.0;
+  double view_half_angle_deg = 25.0;  // of the camera's 29
+  // The turns in place a target takes, counted as this much path per radian in its score
+  // (add_turn_costs): from the robot's heading onto its path, and at its goal to face the
+  // frontier. The P3-AT turns in place at about 0.5 rad/s (0.8 commanded, a third lost to
+  // the skid), 2 s a radian, 0.4 m at 0.2 m/s. 0: the path alone.
+  double turn_cost_m_per_rad = 0.0;
 };
 
 struct FrontierCluster {
@@ -62,10 +87,20 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
                                             const std::vector<std::uint8_t>* ignore = nullptr);
 
 // For each cluster, the reachable free cell, level round and not on an inclined ramp (the
-// robot turns there to look), between view_min_m and view_max_m of one of its
-// cells with the shortest path (`distance_m` from TraversabilityMap::distances_from), its path
-// length and score; then sorts the clusters best first (unreachable ones last, score 0).
+// robot turns there to look), between view_min_m and view_max_m of one of its cells and in
+// sight of it, with the shortest path (`distance_m` from TraversabilityMap::distances_from)
+// or, with goals_by_view, the most of the cluster in view per metre of path; its path length
+// and score; then sorts the clusters best first (unreachable ones last, score 0).
 void score_frontiers(const TraversabilityMap& map, const std::vector<double>& distance_m,
                      const FrontierParams& params, std::vector<FrontierCluster>& clusters);
+
+// With turn_cost_m_per_rad > 0, the scored clusters' scores with the turns their drives take
+// counted as path: from the robot's heading onto the path's first half metre (`previous`
+// from the same TraversabilityMap::distances_from as distance_m), and at the goal from the
+// path's last half metre to facing the frontier cell; then sorted best first again.
+void add_turn_costs(const TraversabilityMap& map, const std::vector<double>& distance_m,
+                    const std::vector<size_t>& previous, const Eigen::Vector2d& robot_m,
+                    double yaw_rad, const FrontierParams& params,
+                    std::vector<FrontierCluster>& clusters);
 
 }  // namespace rescue

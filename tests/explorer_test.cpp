@@ -74,6 +74,7 @@ TEST(Frontiers, ThePathCostPowerPutsANearSmallFrontierBeforeAFarLargeOne) {
   for (const double power : {1.0, 2.0}) {
     FrontierParams params;
     params.path_cost_power = power;
+    params.goals_by_view = false;  // the nearest goals, whose paths are the figures above
     std::vector<FrontierCluster> clusters = find_frontiers(map, params);
     ASSERT_EQ(clusters.size(), 2u);
     score_frontiers(map, dist, params, clusters);
@@ -84,6 +85,35 @@ TEST(Frontiers, ThePathCostPowerPutsANearSmallFrontierBeforeAFarLargeOne) {
         << clusters[1].path_m << " m second";
     EXPECT_NEAR(clusters[near_first ? 0 : 1].path_m, 1.0, 0.15);
     EXPECT_NEAR(clusters[near_first ? 1 : 0].path_m, 2.3, 0.15);
+  }
+}
+
+TEST(Frontiers, TheTurnCostPutsAFrontierAheadBeforeOneBehind) {
+  // 10 x 3 m of floor, the robot at x 5 m facing east; two 2 x 5-cell unknown patches, one
+  // 2.5 m west of it and one 2.6 m east (their goals 0.9 and 1.0 m away): the west one scores
+  // higher on its path alone, the east one once the half turn the west one takes counts
+  // (0.4 m a radian: 1.3 m).
+  const CellSpec spec = room_spec(100, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int y = 13; y < 18; ++y) {
+    for (int x = 23; x < 25; ++x) kind[size_t(y) * 100 + size_t(x)] = CellKind::unknown;
+    for (int x = 77; x < 79; ++x) kind[size_t(y) * 100 + size_t(x)] = CellKind::unknown;
+  }
+  const TraversabilityMap map = map_of(spec, kind);
+  const Eigen::Vector2d robot(5.05, 1.55);
+  std::vector<size_t> previous;
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of(robot))}, &previous);
+  for (const double cost : {0.0, 0.4}) {
+    FrontierParams params;
+    params.turn_cost_m_per_rad = cost;
+    std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+    ASSERT_EQ(clusters.size(), 2u);
+    score_frontiers(map, dist, params, clusters);
+    add_turn_costs(map, dist, previous, robot, 0.0, params, clusters);
+    const bool east_first = clusters[0].centroid_m.x() > 5.0;
+    EXPECT_EQ(east_first, cost > 0.0) << "turn cost " << cost << ": paths " << clusters[0].path_m
+                                      << " then " << clusters[1].path_m << " m, scores "
+                                      << clusters[0].score << " then " << clusters[1].score;
   }
 }
 
@@ -112,7 +142,7 @@ TEST(Frontiers, NoGoalStandsWithinTheRampClearanceOfAnInclinedRamp) {
         nearest = std::min(nearest, (map.centre_of(i) - p).norm());
     return nearest;
   };
-  for (const double clearance : {0.0, 0.45}) {
+  for (const double clearance : {0.0, FrontierParams{}.goal_ramp_clearance_m}) {
     FrontierParams params;
     params.goal_ramp_clearance_m = clearance;
     std::vector<FrontierCluster> clusters = find_frontiers(map, params);
@@ -165,6 +195,43 @@ TEST(Frontiers, SmallAndIgnoredAndHiddenFrontiersAreLeftOut) {
   score_frontiers(split, dist, FrontierParams{}, clusters);
   EXPECT_EQ(clusters[0].goal_cell, SIZE_MAX);
   EXPECT_EQ(clusters[0].score, 0.0);
+}
+
+TEST(Frontiers, FloorBesideAPlatformIsNotLookedAtFromItsTop) {
+  // A platform 0.34 m high (x < 3 m), the floor at its foot seen for 0.2 m (x 3-3.2 m), unknown
+  // beyond; the robot on the platform. From its top the camera's lower edge meets the floor
+  // only 1.5 m out (0.9 m plus 1.7 times the height), and from that far the platform's edge
+  // hides the floor 0.2 m past it: no goal on the platform sees the frontier. The nearest
+  // goal (goals_by_view off) stands 0.9-1.6 m from it on the platform all the same.
+  const CellSpec spec = room_spec(60, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 32; ++x) {
+      const size_t i = size_t(y) * 60 + size_t(x);
+      kind[i] = x < 30 ? CellKind::flat_ramp : CellKind::floor;
+      if (x < 30) z[i] = 0.34f;
+    }
+  }
+  TraversabilityParams rules;
+  rules.level_ramps_are_floor = false;
+  const TraversabilityMap map(spec, kind, z, rules);
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of({0.55, 1.55}))});
+  for (const bool by_view : {true, false}) {
+    FrontierParams params;
+    params.goals_by_view = by_view;
+    std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+    ASSERT_EQ(clusters.size(), 1u);
+    score_frontiers(map, dist, params, clusters);
+    if (by_view) {
+      EXPECT_EQ(clusters[0].goal_cell, SIZE_MAX)
+          << "goal at " << map.centre_of(clusters[0].goal_cell).transpose() << ", looking at "
+          << clusters[0].look_at_m.transpose();
+    } else {
+      ASSERT_NE(clusters[0].goal_cell, SIZE_MAX);
+      EXPECT_LT(map.centre_of(clusters[0].goal_cell).x(), 3.0);
+    }
+  }
 }
 
 // 6 x 3 m of floor seen but for a disc of 0.6 m round the robot at (1.55, 1.55), and past
@@ -351,7 +418,7 @@ TEST(Explorer, TheGroundRoundTheStartIsLookedAtToo) {
   // 0.8 m, the look round at the start leaves it unseen, and the map takes it for floor so that
   // the robot can plan from it. As a frontier it is looked at; without, only where the look
   // round left cells unknown beside the walls.
-  const auto explore = [](bool assumed_is_frontier) {
+  const auto explore = [](bool assumed_is_frontier, bool goals_by_view = true) {
     FakeWorld world;
     const TraversabilityMap t = world.truth_map();
     for (size_t i = 0; i < world.spec.cell_count(); ++i) {
@@ -360,16 +427,20 @@ TEST(Explorer, TheGroundRoundTheStartIsLookedAtToo) {
     }
     ExplorationOptions options;
     options.frontiers.assumed_is_frontier = assumed_is_frontier;
+    options.frontiers.goals_by_view = goals_by_view;
     Explorer explorer(ControllerParams{}, options, [&](bool) { return world.map(); });
     world.run(explorer, 900.0);
     EXPECT_EQ(explorer.end_reason(), "explored") << explorer.report().dump(2);
     return start_seen_share(world);
   };
-  // Measured: 0.52 of it seen, 0.25 without (each look from seen ground leaves what lies
-  // within 0.8 m of the robot unseen, and a cluster under 8 cells is not looked at).
+  // Measured: 0.83 of it seen, 0.59 without (each look from seen ground leaves what lies
+  // within 0.8 m of the robot unseen, and a cluster under 8 cells is not looked at). The
+  // nearest goals (no goals by view), which look at a cluster's near edge: 0.51, 0.27.
   const double looked = explore(true), left = explore(false);
-  EXPECT_GE(looked, 0.5) << left;
-  EXPECT_GT(looked, left + 0.2) << left;
+  const double nearest = explore(true, false);
+  EXPECT_GE(looked, 0.75) << left;
+  EXPECT_GT(looked, left + 0.15) << left;
+  EXPECT_GT(looked, nearest + 0.2) << nearest;
 }
 
 TEST(Explorer, ItsReportSaysWhereTheTimeWent) {
@@ -492,22 +563,35 @@ TEST(Explorer, BoxedInByTheMarginsItPlansWithTheBodysOwn) {
     for (int x = 5; x <= 10; ++x) world.truth[size_t(14) * 60 + size_t(x)] = CellKind::floor;
     ExplorationOptions options;
     options.narrow_escape = narrow_escape;
+    // Planning from the free cells round a boxed-in robot (escape_radius_m) reaches past the
+    // door from beside it (the margins close the door's row only): off, so that the body's
+    // margins alone let it out.
+    options.escape_radius_m = 0.0;
     // The start's ground as frontier too (the default) puts looks at it between the boxed
-    // robot's give-ups, and it then ends `explored` (what it can reach, the box, is): off
-    // here, so that the end says what held it.
+    // robot's give-ups: off here, so that the end says what held it.
     options.frontiers.assumed_is_frontier = false;
     Explorer explorer(ControllerParams{}, options, [&](bool) { return world.map(); });
     world.run(explorer, 600.0);
     EXPECT_TRUE(explorer.done());
-    return std::make_pair(explorer.report(), world.coverage());
+    // The share of the room outside the box the map has seen (from the box, only what the
+    // door shows).
+    size_t outside = 0, seen = 0;
+    for (size_t i = 0; i < world.truth.size(); ++i) {
+      const int x = int(i % 60), y = int(i / 60);
+      if ((x <= 14 && y <= 14) || world.truth[i] != CellKind::floor) continue;
+      ++outside;
+      seen += world.known[i] == CellKind::floor;
+    }
+    return std::make_pair(explorer.report(), double(seen) / double(outside));
   };
-  const auto [boxed, boxed_coverage] = explore(false);
-  // Held in the box: it backs off and looks again until it gives up.
-  EXPECT_EQ(boxed["end_reason"], "stuck") << boxed.dump(2);
-  const auto [out, coverage] = explore(true);
+  const auto [boxed, boxed_seen] = explore(false);
+  // Held in the box: what it can reach is less than an enclosed start's area.
+  EXPECT_EQ(boxed["end_reason"], "start_enclosed") << boxed.dump(2);
+  const auto [out, out_seen] = explore(true);
   EXPECT_EQ(out["end_reason"], "explored") << out.dump(2);
   EXPECT_GE(out["narrow_legs"].get<int>(), 1);
-  EXPECT_GT(coverage, boxed_coverage + 0.5);
+  EXPECT_GT(out_seen, 0.95) << out.dump(2);
+  EXPECT_GT(out_seen, boxed_seen + 0.3) << boxed_seen;
 }
 
 // The room known but for a pocket at its east end (x > 5.5 m, y 1.7-2.3 m), reached only

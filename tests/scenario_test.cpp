@@ -69,7 +69,8 @@ rates: {metric_map: 15, victim_detector: 10, semantic_points: 30, segmentation_p
 modules: {navigate: false}
 localization: {wall_match: false}
 exploration: {level_ramps_are_floor: false, look_at_start: false, frontier_path_power: 2,
-              narrow_to_finish: true, fitted_ramp_slopes: false, goal_ramp_clearance_m: 0.3}
+              narrow_to_finish: true, fitted_ramp_slopes: false, goal_ramp_clearance_m: 0.3,
+              goals_by_view: false, turn_cost_m: 0.4}
 expect:
   - route_completed == true
 )"));
@@ -95,6 +96,8 @@ expect:
   EXPECT_FALSE(s.mission.topology.traversability.fitted_ramp_slopes);
   EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.goal_ramp_clearance_m, 0.3);
   EXPECT_FALSE(s.mission.exploration.frontiers.assumed_is_frontier);
+  EXPECT_FALSE(s.mission.exploration.frontiers.goals_by_view);
+  EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.turn_cost_m_per_rad, 0.4);
   EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.path_cost_power, 2.0);
   EXPECT_TRUE(s.mission.exploration.narrow_to_finish);
   EXPECT_FALSE(s.mission.exploration.second_looks);

@@ -19,6 +19,7 @@
 #include "mapping/topology.hpp"
 #include "perception/seg_dataset.hpp"
 #include "test_scenes.hpp"
+#include "world/arena_file.hpp"
 #include "world/arena_gen.hpp"
 #include "world/arena_model.hpp"
 
@@ -278,6 +279,41 @@ std::vector<std::vector<double>> drive_distances(const Topology& topo, const Tra
     for (size_t i = 0; i < n; ++i)
       for (size_t j = 0; j < n; ++j) d[i][j] = std::min(d[i][j], d[i][k] + d[k][j]);
   return d;
+}
+
+TEST(Coverage, TheMissingRegionsSayWhereTheUnseenFloorLies) {
+  // The small arena's true map with two patches of its reachable floor unknown: 3 x 3 cells
+  // round (0.65, 1.85) and 2 x 2 round (2.0, 1.6) (both open floor west of the inclined ramp).
+  const ArenaModel model = compile_arena(load_arena_file(test::asset("arenas/small_6x4.yaml")));
+  CellSpec spec;
+  spec.origin_m = Eigen::Vector2d(-0.1, -0.1);
+  spec.dims = Eigen::Vector2i(62, 42);
+  TraversabilityParams body;
+  body.robot_radius_m = body.body_radius_m;
+  const ReachableFloor reachable(model, spec, body, model.arena.robot.at_m);
+  const TraversabilityMap truth = true_traversability(model, spec, body);
+  std::vector<CellKind> kind(spec.cell_count());
+  std::vector<float> z(spec.cell_count());
+  for (size_t i = 0; i < kind.size(); ++i) kind[i] = truth.kind(i), z[i] = truth.surface_z_m(i);
+  EXPECT_DOUBLE_EQ(reachable.observed_share(TraversabilityMap(spec, kind, z, body)), 1.0);
+  const auto hide = [&](int x0, int y0, int n) {
+    for (int y = y0; y < y0 + n; ++y)
+      for (int x = x0; x < x0 + n; ++x) kind[size_t(y) * 62 + size_t(x)] = CellKind::unknown;
+  };
+  hide(20, 16, 2);  // cells 20-21, 16-17: x 1.9-2.1, y 1.5-1.7
+  hide(6, 18, 3);   // x 0.5-0.8, y 1.7-2.0
+  const TraversabilityMap seen(spec, kind, z, body);
+  const std::vector<ReachableFloor::MissingRegion> regions = reachable.missing_regions(seen);
+  ASSERT_EQ(regions.size(), 2u);
+  EXPECT_EQ(regions[0].cells, 9u);
+  EXPECT_EQ(regions[0].unknown, 9u);
+  EXPECT_NEAR(regions[0].centroid_m.x(), 0.65, 1e-9);
+  EXPECT_NEAR(regions[0].centroid_m.y(), 1.85, 1e-9);
+  EXPECT_NEAR(regions[0].min_m.x(), 0.55, 1e-9);
+  EXPECT_NEAR(regions[0].max_m.y(), 1.95, 1e-9);
+  EXPECT_EQ(regions[1].cells, 4u);
+  EXPECT_NEAR(regions[1].centroid_m.x(), 2.0, 1e-9);
+  EXPECT_NEAR(reachable.observed_share(seen), 1.0 - 13.0 / double(reachable.cells()), 1e-12);
 }
 
 TEST(Topology, NearNodesAreNotJoinedOnlyTheLongWayRound) {

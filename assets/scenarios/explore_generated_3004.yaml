@@ -13,8 +13,10 @@ expect:
   # `explored` at 251 s with 0.73; seeds 1-4 (scripts/eval-explore) 0.73 / 0.76 / 0.87 (min /
   # median / max) and 4, 4, 3, 4 victims, against 0.75 / 0.81 / 0.90 and 4 of 4 each with
   # session 24's code. Session 26 (fitted ramp slopes, goals off the slopes): `explored` at
-  # 251 s with 0.73 and 4 victims (2 false), seed 1 only.
-  - exploration.coverage >= 0.7
+  # 251 s with 0.73 and 4 victims (2 false), seed 1 only. Session 27 (goals by view):
+  # `time_budget` with 0.86, 4 victims and 4 false; seeds 1-4 0.861, 0.939, 0.835, 0.864 and
+  # 4, 4, 3, 3 victims (4, 3, 4, 5 false).
+  - exploration.coverage >= 0.8
   - victims.found >= 4
   - victims.false_victims <= 4
   - metric_map.occupied_precision >= 0.65

@@ -9,11 +9,13 @@ arena: ../arenas/small_6x4.yaml
 seed: 1
 exploration: {budget_s: 300}
 expect:
+  # Session 27 (goals by what their looks see): `explored` at 287 s with 0.99 and 4 of 4, 2
+  # false; seeds 1-12 (scripts/eval-explore) `explored` at 177-299 s, 0.978-1.000, 4 of 4 each,
+  # 1 or 2 false.
   - exploration.stop_reason == "explored"
   - exploration.time_s <= 300
-  - exploration.coverage >= 0.9
-  - victims.found >= 3
-  # 2 measured with session 24's defaults (seeds 1-12: 0 to 2, scripts/eval-explore).
+  - exploration.coverage >= 0.95
+  - victims.found >= 4
   - victims.false_victims <= 2
   # 0.64 measured (0.64-0.76 over seeds 1-6, scripts/eval-explore): the map carries the
   # odometry's drift, 0.3 m and 1.2 deg here, up to 6.7 deg in other seeds from turns on the
