@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace rescue {
 
@@ -154,8 +155,15 @@ ReachableFloor::ReachableFloor(const ArenaModel& model, const CellSpec& spec,
   }
 }
 
+void ReachableFloor::check_cells(const TraversabilityMap& map) const {
+  if (map.spec().cell_count() != spec_.cell_count()) {
+    throw std::invalid_argument("ReachableFloor: the map's cells differ from the truth's");
+  }
+}
+
 void ReachableFloor::missing(const TraversabilityMap& map, size_t& unknown,
                              size_t& obstacle) const {
+  check_cells(map);
   unknown = obstacle = 0;
   for (const size_t i : cells_) {
     unknown += map.kind(i) == CellKind::unknown;
@@ -165,6 +173,7 @@ void ReachableFloor::missing(const TraversabilityMap& map, size_t& unknown,
 
 std::vector<ReachableFloor::MissingRegion> ReachableFloor::missing_regions(
     const TraversabilityMap& map) const {
+  check_cells(map);
   // 0: not a missing cell, 1: missing and not yet clustered, 2: clustered.
   std::vector<std::uint8_t> state(spec_.cell_count(), 0);
   for (const size_t i : cells_) {
@@ -208,6 +217,7 @@ std::vector<ReachableFloor::MissingRegion> ReachableFloor::missing_regions(
 }
 
 double ReachableFloor::observed_share(const TraversabilityMap& map) const {
+  check_cells(map);
   if (cells_.empty()) return 0.0;
   size_t seen = 0;
   for (const size_t i : cells_) seen += walkable(map.kind(i));

@@ -40,6 +40,8 @@ class ReachableFloor {
   std::vector<MissingRegion> missing_regions(const TraversabilityMap& map) const;
 
  private:
+  // Throws std::invalid_argument unless `map` has the truth's cells (the indices are shared).
+  void check_cells(const TraversabilityMap& map) const;
   std::vector<size_t> cells_;
   CellSpec spec_;
 };

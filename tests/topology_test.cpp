@@ -314,6 +314,12 @@ TEST(Coverage, TheMissingRegionsSayWhereTheUnseenFloorLies) {
   EXPECT_EQ(regions[1].cells, 4u);
   EXPECT_NEAR(regions[1].centroid_m.x(), 2.0, 1e-9);
   EXPECT_NEAR(reachable.observed_share(seen), 1.0 - 13.0 / double(reachable.cells()), 1e-12);
+  // A map on other cells is refused, not read out of bounds.
+  CellSpec other = spec;
+  other.dims = Eigen::Vector2i(10, 10);
+  const TraversabilityMap small(other, std::vector<CellKind>(100, CellKind::floor),
+                                std::vector<float>(100, 0.0f), body);
+  EXPECT_THROW((void)reachable.missing_regions(small), std::invalid_argument);
 }
 
 TEST(Topology, NearNodesAreNotJoinedOnlyTheLongWayRound) {
