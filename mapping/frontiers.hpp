@@ -57,7 +57,7 @@ struct FrontierParams {
   // view_far_m, within view_half_angle_deg of the frontier cell it faces, nothing the map
   // holds in between). Off: the nearest goal (till session 27), which looks at the near edge
   // of a cluster; the start's blind round then stayed unseen in 5 of 12 explorations of the
-  // small arena (49-92 of its 1120 reachable cells: README "Exploration").
+  // small arena (44-92 of its 1120 reachable cells: README "Exploration").
   bool goals_by_view = true;
   double view_detour_m = 1.5;
   double view_far_m = 2.0;
