@@ -32,6 +32,7 @@ TraversabilityParams explorer_traversability(const TraversabilityParams& base,
   params.level_wheels_on_paths = true;
   params.ramp_sides_are_drops = true;
   params.clearance_cost_m = options.path_clearance_m;
+  params.ramp_cost_factor = options.ramp_cost_factor;
   return params;
 }
 

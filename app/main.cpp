@@ -175,6 +175,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   mission_cmd
+      ->add_option("--ramp-cost", mission.exploration.ramp_cost_factor,
+                   "Exploration paths count a move onto an inclined ramp as this many times its "
+                   "length (the time it takes there; 1: as the floor; ExplorationOptions)")
+      ->check(CLI::Range(1.0, 100.0))
+      ->capture_default_str();
+  mission_cmd
       ->add_option("--path-clearance", mission.exploration.path_clearance_m,
                    "Exploration paths keep this far from obstacles and drops where they can "
                    "(m; 0: shortest paths; ExplorationOptions)")

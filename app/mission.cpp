@@ -58,6 +58,7 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"explore-budget", o.exploration.budget_s},
           {"replan-every", o.exploration.replan_every_s},
           {"path-clearance", o.exploration.path_clearance_m},
+          {"ramp-cost", o.exploration.ramp_cost_factor},
           {"fitted-ramp-slopes", t.fitted_ramp_slopes},
           {"level-ramps-are-floor", t.level_ramps_are_floor},
           {"look-at-start", o.exploration.frontiers.assumed_is_frontier},

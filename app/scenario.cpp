@@ -306,6 +306,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
     m.exploration.narrow_to_finish =
         exploration.boolean_or("narrow_to_finish", m.exploration.narrow_to_finish);
     m.exploration.second_looks = exploration.boolean_or("second_looks", m.exploration.second_looks);
+    if (exploration.has("ramp_cost")) {
+      m.exploration.ramp_cost_factor =
+          exploration.number_or("ramp_cost", m.exploration.ramp_cost_factor);
+      if (!(m.exploration.ramp_cost_factor >= 1.0 && m.exploration.ramp_cost_factor <= 100.0)) {
+        exploration.fail("ramp_cost", "expected a number from 1 to 100");
+      }
+    }
     if (exploration.has("frontier_path_power")) {
       f.path_cost_power = exploration.number_or("frontier_path_power", f.path_cost_power);
       if (!(f.path_cost_power >= 1.0 && f.path_cost_power <= 4.0)) {

@@ -64,6 +64,9 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
       if (!options.robot_radius_given)
         params.robot_radius_m = field("robot-radius", false).get<double>();
       exploration.path_clearance_m = field("path-clearance", false).get<double>();
+      // Reports before session 28 had no ramp cost: their runs counted ramps as the floor.
+      exploration.ramp_cost_factor =
+          o.contains("ramp-cost") ? field("ramp-cost", false).get<double>() : 1.0;
       rules = "the run's own (report.json options)";
     }
     if (options.with_victims) {
@@ -168,10 +171,10 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
               cell_m2 * double(free_cells), cell_m2 * double(reached), victims.size());
   std::printf(
       "rules: %s but as given: fitted ramp slopes %s, level ramps are floor %s, robot radius "
-      "%.2f m, path clearance %.2f m\n",
+      "%.2f m, path clearance %.2f m, ramp cost %.2f\n",
       rules.c_str(), params.fitted_ramp_slopes ? "on" : "off",
       params.level_ramps_are_floor ? "on" : "off", params.robot_radius_m,
-      exploration.path_clearance_m);
+      exploration.path_clearance_m, exploration.ramp_cost_factor);
   return 0;
 }
 

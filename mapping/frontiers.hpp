@@ -65,8 +65,9 @@ struct FrontierParams {
   // The turns in place a target takes, counted as this much path per radian in its score
   // (add_turn_costs): from the robot's heading onto its path, and at its goal to face the
   // frontier. The P3-AT turns in place at about 0.5 rad/s (0.8 commanded, a third lost to
-  // the skid), 2 s a radian, 0.4 m at 0.2 m/s. 0: the path alone.
-  double turn_cost_m_per_rad = 0.0;
+  // the skid), 2 s a radian, 0.4 m at 0.2 m/s. 0: the path alone (till session 28; in the
+  // large arena the robot turned in place 500 s of its 1800, zigzagging across open rooms).
+  double turn_cost_m_per_rad = 0.4;
 };
 
 struct FrontierCluster {

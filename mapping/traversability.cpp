@@ -577,6 +577,7 @@ void TraversabilityMap::for_each_move(size_t i, Visit&& visit) const {
         length *= 1.0 + params_.clearance_cost_weight *
                             (1.0 - double(clearance_[j]) / params_.clearance_cost_m);
       }
+      if (kind_[j] == CellKind::inclined_ramp) length *= params_.ramp_cost_factor;
       visit(j, length);
     }
   }

@@ -80,6 +80,12 @@ struct TraversabilityParams {
   // below are these costs, in metres.
   double clearance_cost_m = 0.0;
   double clearance_cost_weight = 2.0;
+  // A move onto an inclined-ramp cell costs this many times its length (1: as any cell). The
+  // explorer's maps count the time it drives there (ExplorationOptions::ramp_speed_mps):
+  // paths go round a ramp where the way round is not much longer (the large arena's room N1:
+  // a path along its half-ramp ridge slid the robot 0.3 m its odometry did not see, and the
+  // doorway, mapped that far off, closed behind it).
+  double ramp_cost_factor = 1.0;
 };
 
 // Cells of `resolution_m` over x, y from `origin_m` (world frame, corner of cell 0).

@@ -70,7 +70,7 @@ modules: {navigate: false}
 localization: {wall_match: false}
 exploration: {level_ramps_are_floor: false, look_at_start: false, frontier_path_power: 2,
               narrow_to_finish: true, fitted_ramp_slopes: false, goal_ramp_clearance_m: 0.3,
-              goals_by_view: false, turn_cost_m: 0.4}
+              goals_by_view: false, turn_cost_m: 0.4, ramp_cost: 1.25}
 expect:
   - route_completed == true
 )"));
@@ -98,6 +98,7 @@ expect:
   EXPECT_FALSE(s.mission.exploration.frontiers.assumed_is_frontier);
   EXPECT_FALSE(s.mission.exploration.frontiers.goals_by_view);
   EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.turn_cost_m_per_rad, 0.4);
+  EXPECT_DOUBLE_EQ(s.mission.exploration.ramp_cost_factor, 1.25);
   EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.path_cost_power, 2.0);
   EXPECT_TRUE(s.mission.exploration.narrow_to_finish);
   EXPECT_FALSE(s.mission.exploration.second_looks);
@@ -126,6 +127,8 @@ TEST_F(ScenarioFiles, BadFilesAreRefusedWithTheLineAndField) {
        "localization.height_anchor:"},
       {"exploration: {frontier_path_power: 5}\nexpect: [route_completed == true]\n",
        "exploration.frontier_path_power: expected a number from 1 to 4"},
+      {"exploration: {ramp_cost: 0.5}\nexpect: [route_completed == true]\n",
+       "exploration.ramp_cost: expected a number from 1 to 100"},
       {"exploration: {look_at_start: yes please}\nexpect: [route_completed == true]\n",
        "exploration.look_at_start:"},
       {"seed: 1\n", "missing required field 'expect'"},

@@ -418,6 +418,38 @@ TEST(Traversability, ClearanceCostKeepsPathsOffAWallsEnd) {
   EXPECT_FLOAT_EQ(clear.clearance_m(clear.index(clear.cell_of({0.5, 2.5}))), 0.45f);
 }
 
+TEST(Traversability, TheRampCostSendsPathsRoundARampWhereTheWayRoundIsShort) {
+  // Level floor 5 x 3 m, an inclined ramp's cells over x 1.5-3.5, y 1.0-2.0 (level, so only
+  // its label counts), and, across the whole width, over x 1.5-3.5 on a second map.
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(50, 30);
+  const auto ramp_cells_on_path = [&](bool whole_width, double factor, double* cost) {
+    std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+    for (int y = whole_width ? 0 : 10; y < (whole_width ? 30 : 20); ++y)
+      for (int x = 15; x < 35; ++x) kind[size_t(y) * 50 + size_t(x)] = CellKind::inclined_ramp;
+    TraversabilityParams params;
+    params.level_ramps_are_floor = false;
+    params.ramp_cost_factor = factor;
+    const TraversabilityMap map(spec, kind, std::vector<float>(spec.cell_count(), 0.0f), params);
+    std::vector<std::uint8_t> target(spec.cell_count(), 0);
+    target[map.index(map.cell_of({4.55, 1.55}))] = 1;
+    const std::vector<size_t> path =
+        map.path_between({map.index(map.cell_of({0.45, 1.55}))}, target, cost);
+    EXPECT_FALSE(path.empty());
+    return std::count_if(path.begin(), path.end(),
+                         [&](size_t i) { return map.kind(i) == CellKind::inclined_ramp; });
+  };
+  double cost = 0.0;
+  EXPECT_EQ(ramp_cells_on_path(false, 1.0, &cost), 20);  // straight over it
+  EXPECT_NEAR(cost, 4.1, 1e-6);
+  // At 0.2 m/s on the floor and 0.12 on a ramp: round it, 0.6 m aside and back.
+  EXPECT_EQ(ramp_cells_on_path(false, 0.2 / 0.12, &cost), 0);
+  EXPECT_LT(cost, 4.1 + 2.0 * (0.2 / 0.12 - 1.0));
+  // No way round: over it still, its cells costing the factor.
+  EXPECT_EQ(ramp_cells_on_path(true, 0.2 / 0.12, &cost), 20);
+  EXPECT_NEAR(cost, 2.1 + 2.0 * 0.2 / 0.12, 1e-6);
+}
+
 TEST(Traversability, MarksTakeEffectAtUpdateMargins) {
   TraversabilityMap map = wall_map();
   EXPECT_TRUE(map.free_at({1.0, 2.6}));
@@ -951,11 +983,17 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
   EXPECT_EQ(rules(options),
             std::make_pair(0, std::string("rules: the run's own (report.json options) but as "
                                           "given: fitted ramp slopes on, level ramps are floor "
-                                          "off, robot radius 0.28 m, path clearance 0.30 m\n")));
+                                          "off, robot radius 0.28 m, path clearance 0.30 m, "
+                                          "ramp cost 1.00\n")));  // no ramp-cost: before it
   TraversabilityCommandOptions given = options;
   given.params.level_ramps_are_floor = true;
   given.level_ramps_given = true;
   EXPECT_NE(rules(given).second.find("level ramps are floor on"), std::string::npos);
+  std::ofstream(dir / "report.json")
+      << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
+         R"( "level-ramps-are-floor": false, "robot-radius": 0.28, "path-clearance": 0.3,)"
+         R"( "ramp-cost": 1.5}})";
+  EXPECT_NE(rules(options).second.find("ramp cost 1.50"), std::string::npos);
   // A field of the wrong type is named.
   std::ofstream(dir / "report.json")
       << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"

@@ -1,7 +1,7 @@
 # A generated arena (arena-gen seed 3004, 8.4 x 6 m, held-out split) explored without its
-# generated route (issue 9). Short of the target (95 % of the reachable floor, every victim):
-# measured 0.87 of the 26 m^2 reachable floor when the budget (401 s) ran out, all 4 victims
-# and 4 false ones, the goal's corner not reached by the maps' graph (README "Exploration").
+# generated route (issue 9). Seed 1 meets the target (95 % of the reachable floor, every
+# victim) since session 28: 0.98 of the 26 m^2 reachable floor when the budget (401 s) ran out,
+# all 4 victims and 5 false ones; the navigation after it tipped over (README "Exploration").
 # The expectations hold what it does now, so that a change that makes it worse shows.
 format: rescue-scenario/1
 name: explore_generated_3004
@@ -15,8 +15,10 @@ expect:
   # session 24's code. Session 26 (fitted ramp slopes, goals off the slopes): `explored` at
   # 251 s with 0.73 and 4 victims (2 false), seed 1 only. Session 27 (goals by view):
   # `time_budget` with 0.86, 4 victims and 4 false; seeds 1-4 0.861, 0.939, 0.835, 0.864 and
-  # 4, 4, 3, 3 victims (4, 3, 4, 5 false).
-  - exploration.coverage >= 0.8
+  # 4, 4, 3, 3 victims (4, 3, 4, 5 false). Session 28 (targets scored by the time they take:
+  # turns in place and ramps): `time_budget` with 0.98, 4 victims and 5 false; seeds 1-4
+  # 0.982, 0.929, 0.925, 0.982 and 4, 3, 3, 4 victims (5, 5, 4, 4 false).
+  - exploration.coverage >= 0.95
   - victims.found >= 4
-  - victims.false_victims <= 4
+  - victims.false_victims <= 5
   - metric_map.occupied_precision >= 0.65

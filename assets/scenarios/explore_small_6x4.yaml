@@ -11,7 +11,9 @@ exploration: {budget_s: 300}
 expect:
   # Session 27 (goals by what their looks see): `explored` at 287 s with 0.99 and 4 of 4, 2
   # false; seeds 1-12 (scripts/eval-explore) `explored` at 177-299 s, 0.978-1.000, 4 of 4 each,
-  # 1 or 2 false.
+  # 1 or 2 false. Session 28 (targets scored by the time they take): `explored` at 252 s with
+  # 1.00, 4 of 4, none false; seeds 1-12 both targets in 11 (seed 4 `stuck` at 131 s with 0.93
+  # after five tilts at the east ramp), 12 false in all.
   - exploration.stop_reason == "explored"
   - exploration.time_s <= 300
   - exploration.coverage >= 0.95

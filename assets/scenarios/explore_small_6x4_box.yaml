@@ -19,7 +19,8 @@ expect:
   # Session 25 (the odometry's heading): `stuck` at 144 s, every victim found and the whole
   # reachable floor seen, then eight targets given up in a row (frontiers its looks do not
   # clear); `explored` at 174 s before; session 26 `explored` at 231 s with 0.98; session 27
-  # (goals by view) `stuck` at 120 s with 0.97, 4 of 4 and none false. Either ends
+  # (goals by view) `stuck` at 120 s with 0.97, 4 of 4 and none false; session 28 (targets
+  # scored by time) `explored` at 209 s with 1.00, 4 of 4 and 1 false. Either ends
   # it with the work done (the coverage and victims below); the budget or a tip-over does not.
   - exploration.stop_reason != "time_budget"
   - exploration.stop_reason != "tipped_over"
