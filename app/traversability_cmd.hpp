@@ -25,7 +25,7 @@ struct TraversabilityCommandOptions {
   // report's `options` (fitted-ramp-slopes, level-ramps-are-floor, robot-radius,
   // path-clearance), or params' when the report has none (one written before session 24).
   bool fitted_ramp_slopes_given = false, level_ramps_given = false, robot_radius_given = false;
-  bool with_victims = true;      // the found victims (report.json) as the explorer's obstacles
+  bool with_victims = true;  // the found victims (report.json) as the explorer's obstacles
   // Every walkable cell's surface height as its digit, free or blocked, reached or not (what
   // the margins and the reach hide: a ramp's layers, a step the map holds).
   bool heights = false;
