@@ -94,9 +94,10 @@ struct ExplorationOptions {
   // clearance_cost_m; 0: shortest paths).
   double path_clearance_m = 0.45;
   // A path's move onto an inclined ramp costs this many times its length (the
-  // traversability's ramp_cost_factor): the time it takes there, 0.2 m/s on the floor against
-  // ramp_speed_mps. 1: a ramp's cells cost as the floor's.
-  double ramp_cost_factor = 0.2 / 0.12;
+  // traversability's ramp_cost_factor): the time it takes there, the shipped controller's
+  // 0.2 m/s on the floor against ramp_speed_mps (a robot file with another speed keeps this
+  // figure). 1: a ramp's cells cost as the floor's.
+  double ramp_cost_factor = ControllerParams{}.speed_mps / ramp_speed_mps;
   // Second looks: a victim the detector glimpsed too few times to report (the lead source's
   // points) is looked at once, from a reachable cell this far from it with nothing the map
   // holds in between, before the next frontier; the robot faces it for lead_hold_s.
