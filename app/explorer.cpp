@@ -174,6 +174,17 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
       continue;
     }
     lead_target_ = false;
+    if (options_.look_round && !narrow_ && look_round_wins(p, c.score)) {
+      look_round_target_ = true;
+      looked_round_m_.push_back(p);
+      goal_m_ = look_at_m_ = p;
+      ++selected_;
+      if (targets_.size() < kMaxTargets) {
+        targets_.push_back(
+            {t_s, p, p, 0.0, 0, "running", false, unknown_round(*map_, p, options_.frontiers)});
+      }
+      return true;
+    }
     goal_cell_ = c.goal_cell;
     goal_m_ = map_->centre_of(goal_cell_);
     look_at_m_ = c.look_at_m;
@@ -185,7 +196,8 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
     path_next_ = 0;
     ++selected_;
     if (targets_.size() < kMaxTargets) {
-      targets_.push_back({t_s, goal_m_, look_at_m_, c.path_m, c.cells.size(), "running"});
+      targets_.push_back({t_s, goal_m_, look_at_m_, c.path_m, c.cells.size(), "running", false,
+                          c.unknown_in_view});
     }
     leg_start_s_ = t_s;
     leg_budget_s_ = options_.slack_s + 2.0 * c.path_m / controller_.speed_mps;
@@ -193,6 +205,28 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
     return true;
   }
   return false;
+}
+
+bool Explorer::look_round_wins(const Eigen::Vector2d& p, double best_score) const {
+  const FrontierParams& f = options_.frontiers;
+  if (!(f.unknown_gain > 0.0)) return false;
+  for (const Eigen::Vector2d& q : looked_round_m_) {
+    if ((q - p).norm() < options_.look_round_apart_m) return false;
+  }
+  const Eigen::Vector2i here = map_->cell_of(p);
+  if (!map_->contains(here)) return false;
+  const size_t i = map_->index(here);
+  if (!map_->free(i) || map_->kind(i) == CellKind::inclined_ramp || !map_->level_round(i)) {
+    return false;
+  }
+  const double reach = std::floor(f.goal_ramp_clearance_m / map_->spec().resolution_m + 1e-9);
+  for (const Eigen::Vector2i& d : cell_disc(reach)) {
+    const Eigen::Vector2i q = here + d;
+    if (map_->contains(q) && map_->ramp_rises(map_->index(q))) return false;
+  }
+  const double gain = f.unknown_gain * double(unknown_round(*map_, p, f));
+  const double cost = f.cost_offset_m + f.turn_cost_m_per_rad * 2.0 * M_PI;
+  return gain / std::pow(cost, f.path_cost_power) > best_score;
 }
 
 bool Explorer::choose_lead(const Pose2& pose, double t_s) {
@@ -483,13 +517,20 @@ Twist Explorer::command(const Pose2& pose, double t_s, double pitch_rad, double 
       }
       spun_rad_ += std::abs(wrap_angle_rad(pose.yaw_rad - last_yaw_rad_));
       last_yaw_rad_ = pose.yaw_rad;
-      if (spun_rad_ >= deg_to_rad(options_.spin_deg)) {
+      if (spun_rad_ >= deg_to_rad(look_round_target_ ? 360.0 : options_.spin_deg)) {
+        if (look_round_target_) {
+          look_round_target_ = false;
+          ++looks_round_;
+          if (!targets_.empty() && targets_.back().outcome == "running")
+            targets_.back().outcome = "looked_round";
+        }
         state_ = State::plan;
         break;
       }
       twist.omega_radps = controller_.max_turn_rate_radps;
       break;
     case State::plan:
+      look_round_target_ = false;
       if (!choose_lead(pose, t_s) && !choose_target(pose, t_s, false) &&
           !choose_target(pose, t_s, true) && !second_pass(pose, t_s)) {
         // Enclosed: little free floor is reachable from where the robot started, and never was
@@ -505,6 +546,12 @@ Twist Explorer::command(const Pose2& pose, double t_s, double pitch_rad, double 
         }
         finish(enclosed ? "start_enclosed" : "explored");
         return Twist{};
+      }
+      if (look_round_target_) {
+        state_ = State::spin;
+        spun_rad_ = 0.0;
+        last_yaw_rad_ = pose.yaw_rad;
+        break;
       }
       next_waypoint(p);
       state_ = State::drive;
@@ -613,6 +660,7 @@ nlohmann::json Explorer::report() const {
                        {"look_at_m", {t.look_at_m.x(), t.look_at_m.y()}},
                        {"path_m", t.path_m},
                        {"cluster_cells", t.cluster_cells},
+                       {"unknown_in_view", t.unknown_in_view},
                        {"outcome", t.outcome},
                        {"lead", t.lead}});
   }
@@ -626,6 +674,7 @@ nlohmann::json Explorer::report() const {
   }
   return {{"end_reason", end_reason_},
           {"targets_chosen", selected_},
+          {"looks_round", looks_round_},
           {"frontiers_visited", visited_},
           {"frontiers_given_up", given_up_},
           {"map_rebuilds", refreshes_},

@@ -98,6 +98,16 @@ struct ExplorationOptions {
   // 0.2 m/s on the floor against ramp_speed_mps (a robot file with another speed keeps this
   // figure). 1: a ramp's cells cost as the floor's.
   double ramp_cost_factor = ControllerParams{}.speed_mps / ramp_speed_mps;
+  // Looks round on the way: where a turn in place through 360 deg would see more unknown
+  // ground (FrontierParams::unknown_round, weighed by unknown_gain, its cost the turn at
+  // turn_cost_m_per_rad) than the best frontier's score, the robot turns round where it
+  // stands before the next target: on entering a room it sees the room rather than one
+  // frontier of it. Not on or within goal_ramp_clearance_m of a rising ramp, and not within
+  // look_round_apart_m of an earlier look round. Needs unknown_gain > 0. Off by default: in
+  // the generated arena 4-6 looks round a run cost 0.03 of its coverage at 401 s, and on the
+  // floor box a turn in place slides the chassis (README "Exploration", session 29).
+  bool look_round = false;
+  double look_round_apart_m = 1.5;
   // Second looks: a victim the detector glimpsed too few times to report (the lead source's
   // points) is looked at once, from a reachable cell this far from it with nothing the map
   // holds in between, before the next frontier; the robot faces it for lead_hold_s.
@@ -114,10 +124,14 @@ struct ExplorationTarget {
   Eigen::Vector2d goal_m, look_at_m;
   double path_m = 0.0;
   size_t cluster_cells = 0;
-  // looked_at, frontier_gone, stuck, unreachable, tilted, hung, running; for a second look at a
-  // victim (lead): lead_looked_at, lead_confirmed (reported on the way), or the same failures.
+  // looked_at, frontier_gone, stuck, unreachable, tilted, hung, running, looked_round (a look
+  // round, ExplorationOptions::look_round); for a second look at a victim (lead):
+  // lead_looked_at, lead_confirmed (reported on the way), or the same failures.
   std::string outcome;
   bool lead = false;
+  // FrontierCluster::unknown_in_view (0 unless unknown_gain); for a look round (outcome
+  // looked_round, or a failure), the unknown cells round (unknown_round).
+  size_t unknown_in_view = 0;
 };
 
 // The traversability rules of the map the explorer plans on, over the topology's `base`:
@@ -178,6 +192,8 @@ class Explorer {
   // A lead not looked at yet, and a cell to look at it from: that target and its path (false:
   // none).
   bool choose_lead(const Pose2& pose, double t_s);
+  // A look round at p (look_round) scores higher than `best_score`, the best frontier's.
+  bool look_round_wins(const Eigen::Vector2d& p, double best_score) const;
   // The current target is a lead the source still lists.
   bool lead_still_open() const;
   // The shortest path from the robot to goal_cell_ on the current map, as points (false: none).
@@ -208,8 +224,10 @@ class Explorer {
   ExplorationOptions options_;
   MapSource maps_;
   LeadSource leads_;
-  std::vector<Eigen::Vector2d> leads_tried_;  // each lead is driven to once
-  bool lead_target_ = false;                  // the current target is a lead
+  std::vector<Eigen::Vector2d> leads_tried_;     // each lead is driven to once
+  bool lead_target_ = false;                     // the current target is a lead
+  bool look_round_target_ = false;               // the current target is a look round here
+  std::vector<Eigen::Vector2d> looked_round_m_;  // where the looks round were chosen
   int leads_looked_ = 0;
   std::optional<TraversabilityMap> map_;
   std::vector<FrontierCluster> clusters_;  // of the current map
@@ -259,6 +277,7 @@ class Explorer {
   double still_since_s_ = -1.0;
   double driven_m_ = 0.0;            // the path the pose has moved along so far
   int hangs_ = 0, hangs_total_ = 0;  // watchdog firings: since the last frontier looked at, all
+  int looks_round_ = 0;              // looks round done (look_round)
   int escapes_ = 0, failures_ = 0, visited_ = 0, selected_ = 0, given_up_ = 0, refreshes_ = 0,
       replans_ = 0;
   double reachable_area_m2_ = 0.0;  // free floor reachable from the robot at the last plan

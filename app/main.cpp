@@ -169,6 +169,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   mission_cmd
+      ->add_option("--unknown-gain", mission.exploration.frontiers.unknown_gain,
+                   "Each unknown cell a target's look would see adds this much to its "
+                   "frontier's gain (0: the frontier's cells alone; FrontierParams)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  mission_cmd
       ->add_option("--goal-ramp-clearance", mission.exploration.frontiers.goal_ramp_clearance_m,
                    "No exploration goal within this of an inclined ramp's rising cells (m, in "
                    "whole cells; 0: off the ramp only; FrontierParams)")
@@ -192,6 +198,9 @@ int main(int argc, char** argv) {
           "Simulated seconds between two map rebuilds while exploring (ExplorationOptions)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  mission_cmd->add_flag("--look-round", mission.exploration.look_round,
+                        "Turn round where that sees more unknown ground than the best "
+                        "frontier is worth (needs --unknown-gain above 0; ExplorationOptions)");
   mission_cmd->add_flag("--second-looks", mission.exploration.second_looks,
                         "Look again at a victim glimpsed too few times to report "
                         "(ExplorationOptions)");

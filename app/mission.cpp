@@ -64,6 +64,8 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"look-at-start", o.exploration.frontiers.assumed_is_frontier},
           {"goals-by-view", o.exploration.frontiers.goals_by_view},
           {"turn-cost", o.exploration.frontiers.turn_cost_m_per_rad},
+          {"unknown-gain", o.exploration.frontiers.unknown_gain},
+          {"look-round", o.exploration.look_round},
           {"narrow-to-finish", o.exploration.narrow_to_finish},
           {"frontier-path-power", o.exploration.frontiers.path_cost_power},
           {"goal-ramp-clearance", o.exploration.frontiers.goal_ramp_clearance_m},

@@ -303,9 +303,11 @@ Scenario load_scenario(const std::filesystem::path& path) {
     f.assumed_is_frontier = exploration.boolean_or("look_at_start", f.assumed_is_frontier);
     f.goals_by_view = exploration.boolean_or("goals_by_view", f.goals_by_view);
     f.turn_cost_m_per_rad = exploration.non_negative_or("turn_cost_m", f.turn_cost_m_per_rad);
+    f.unknown_gain = exploration.non_negative_or("unknown_gain", f.unknown_gain);
     m.exploration.narrow_to_finish =
         exploration.boolean_or("narrow_to_finish", m.exploration.narrow_to_finish);
     m.exploration.second_looks = exploration.boolean_or("second_looks", m.exploration.second_looks);
+    m.exploration.look_round = exploration.boolean_or("look_round", m.exploration.look_round);
     if (exploration.has("ramp_cost")) {
       m.exploration.ramp_cost_factor =
           exploration.number_or("ramp_cost", m.exploration.ramp_cost_factor);

@@ -50,6 +50,46 @@ double near_limit_m(const TraversabilityMap& map, size_t g, size_t c,
   return params.view_min_m + std::max(0.0, below) * params.view_drop_ratio;
 }
 
+// The unknown cells a camera at camera_m would see over headings heading +- half_rad, from
+// near_m out to far_m: rays no farther apart than a cell at far_m, each ending at the first
+// obstacle cell.
+size_t unknown_seen(const TraversabilityMap& map, const Eigen::Vector2d& camera_m, double heading,
+                    double half_rad, double near_m, double far_m) {
+  const double res = map.spec().resolution_m;
+  const int rays = 1 + int(std::ceil(2.0 * half_rad * far_m / res));
+  std::vector<size_t> unknown;
+  for (int k = 0; k < rays; ++k) {
+    const double a = heading - half_rad + 2.0 * half_rad * k / std::max(1, rays - 1);
+    const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+    for (double s = near_m; s <= far_m; s += 0.5 * res) {
+      const Eigen::Vector2i c = map.cell_of(camera_m + s * dir);
+      if (!map.contains(c)) break;
+      const size_t i = map.index(c);
+      if (map.kind(i) == CellKind::obstacle) break;
+      if (map.kind(i) == CellKind::unknown) unknown.push_back(i);
+    }
+  }
+  std::sort(unknown.begin(), unknown.end());
+  return size_t(std::unique(unknown.begin(), unknown.end()) - unknown.begin());
+}
+
+// The unknown cells the camera on cell g facing cell f would see (unknown_gain).
+size_t unknown_in_view(const TraversabilityMap& map, size_t g, size_t f,
+                       const FrontierParams& params) {
+  const Eigen::Vector2d g_m = map.centre_of(map.cell_at(g));
+  const Eigen::Vector2d to = map.centre_of(map.cell_at(f)) - g_m;
+  if (to.norm() < 1e-9) return 0;
+  return unknown_seen(map, g_m + params.camera_forward_m * to.normalized(),
+                      std::atan2(to.y(), to.x()), params.view_half_angle_deg * M_PI / 180.0,
+                      params.view_min_m, params.unknown_range_m);
+}
+
+// A cluster's gain: its cells, capped, and with unknown_gain the unknown its look sees.
+double cluster_gain(const FrontierCluster& cluster, const FrontierParams& params) {
+  return double(std::min<size_t>(cluster.cells.size(), size_t(params.gain_cap_cells))) +
+         params.unknown_gain * double(cluster.unknown_in_view);
+}
+
 // Goals whose views are counted per cluster, nearest first (bounds the scoring's time: a
 // view counts up to 150 cells, each with a line of sight).
 constexpr int kMaxViewsCounted = 200;
@@ -61,6 +101,13 @@ struct GoalCandidate {
 };
 
 }  // namespace
+
+size_t unknown_round(const TraversabilityMap& map, const Eigen::Vector2d& at_m,
+                     const FrontierParams& params) {
+  // The camera circles the centre camera_forward_m out as the robot turns.
+  return unknown_seen(map, at_m, 0.0, M_PI, params.view_min_m + params.camera_forward_m,
+                      params.unknown_range_m + params.camera_forward_m);
+}
 
 // What find_frontiers marks a cell: not a frontier, one at the unknown's edge, one of the map's
 // assumed ground (FrontierParams::assumed_is_frontier), or already clustered.
@@ -159,6 +206,8 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
   std::vector<GoalCandidate> candidates;
   for (FrontierCluster& cluster : clusters) {
     cluster.goal_cell = SIZE_MAX;
+    cluster.unknown_in_view = 0;
+    cluster.gain = 0.0;
     cluster.score = 0.0;
     // At most about 60 of a long cluster's cells are tried: neighbouring cells share goals.
     const size_t stride = std::max<size_t>(1, cluster.cells.size() / 60);
@@ -225,10 +274,13 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
       if (!by_view) break;  // the nearest goal in sight
     }
     if (cluster.goal_cell == SIZE_MAX) continue;
-    const double best = cluster.path_m;
-    const double gain =
-        double(std::min<size_t>(cluster.cells.size(), size_t(params.gain_cap_cells)));
-    cluster.score = gain / std::pow(best + params.cost_offset_m, params.path_cost_power);
+    if (params.unknown_gain > 0.0) {
+      cluster.unknown_in_view = unknown_in_view(map, cluster.goal_cell,
+                                                map.index(map.cell_of(cluster.look_at_m)), params);
+    }
+    cluster.gain = cluster_gain(cluster, params);
+    cluster.score =
+        cluster.gain / std::pow(cluster.path_m + params.cost_offset_m, params.path_cost_power);
   }
   std::stable_sort(
       clusters.begin(), clusters.end(),
@@ -267,11 +319,9 @@ void add_turn_costs(const TraversabilityMap& map, const std::vector<double>& dis
       radians = turn(yaw_rad, first_m - robot_m) +
                 (arrive.norm() > 1e-9 ? turn(std::atan2(arrive.y(), arrive.x()), face) : 0.0);
     }
-    const double gain =
-        double(std::min<size_t>(cluster.cells.size(), size_t(params.gain_cap_cells)));
-    cluster.score = gain / std::pow(cluster.path_m + params.cost_offset_m +
-                                        params.turn_cost_m_per_rad * radians,
-                                    params.path_cost_power);
+    cluster.score = cluster.gain / std::pow(cluster.path_m + params.cost_offset_m +
+                                                params.turn_cost_m_per_rad * radians,
+                                            params.path_cost_power);
   }
   std::stable_sort(
       clusters.begin(), clusters.end(),

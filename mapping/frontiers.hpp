@@ -68,6 +68,14 @@ struct FrontierParams {
   // the skid), 2 s a radian, 0.4 m at 0.2 m/s. 0: the path alone (till session 28; in the
   // large arena the robot turned in place 500 s of its 1800, zigzagging across open rooms).
   double turn_cost_m_per_rad = 0.4;
+  // The unknown ground a target's look would see, counted in its gain: each unknown cell in
+  // the camera's view from the goal towards the frontier (within view_half_angle_deg, from the
+  // near limit out to unknown_range_m, up to the first obstacle the map holds) adds this much
+  // to the cluster's cells (those capped at gain_cap_cells). A room's doorway, a short cluster
+  // with the room behind it, then outweighs a few cells left at a wall's foot nearby. 0: the
+  // cluster's cells alone (till session 29; README "Exploration").
+  double unknown_gain = 0.1;
+  double unknown_range_m = 3.0;
 };
 
 struct FrontierCluster {
@@ -76,6 +84,8 @@ struct FrontierCluster {
   size_t goal_cell = SIZE_MAX;  // the free cell to view it from; SIZE_MAX: none reachable
   Eigen::Vector2d look_at_m;    // the frontier cell the goal was chosen for
   double path_m = 0.0;          // path length from the robot to the goal cell
+  size_t unknown_in_view = 0;   // unknown cells the look from the goal sees (unknown_gain)
+  double gain = 0.0;            // what the score divides by the path's cost
   double score = 0.0;
 };
 
@@ -94,6 +104,11 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
 // and score; then sorts the clusters best first (unreachable ones last, score 0).
 void score_frontiers(const TraversabilityMap& map, const std::vector<double>& distance_m,
                      const FrontierParams& params, std::vector<FrontierCluster>& clusters);
+
+// The unknown cells a look round (a turn in place through 360 deg) at at_m would see, as
+// unknown_in_view counts them (out to unknown_range_m, up to the first obstacle).
+size_t unknown_round(const TraversabilityMap& map, const Eigen::Vector2d& at_m,
+                     const FrontierParams& params);
 
 // With turn_cost_m_per_rad > 0, the scored clusters' scores with the turns their drives take
 // counted as path: from the robot's heading onto the path's first half metre (`previous`

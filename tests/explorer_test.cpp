@@ -117,6 +117,74 @@ TEST(Frontiers, TheTurnCostPutsAFrontierAheadBeforeOneBehind) {
   }
 }
 
+TEST(Frontiers, TheUnknownInViewPutsADoorwayBeforeAPocketInASeenRoom) {
+  // 14 x 4 m, the robot at x 6 m: a 4 x 8-cell unknown pocket in the seen floor west of it
+  // (x 2.0-2.4 m: 24 frontier cells, 32 unknown), and east a wall at x 9 m with a 1 m doorway
+  // (y 1.5-2.5 m), all unknown past it (10 frontier cells, the room behind them). On their
+  // cells alone the pocket scores first; with the unknown each look sees, the doorway.
+  const CellSpec spec = room_spec(140, 40);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 90; x < 140; ++x) {
+      const bool doorway = x == 90 && y >= 15 && y < 25;
+      kind[size_t(y) * 140 + size_t(x)] =
+          x == 90 ? (doorway ? CellKind::floor : CellKind::obstacle) : CellKind::unknown;
+    }
+  }
+  for (int y = 16; y < 24; ++y)
+    for (int x = 20; x < 24; ++x) kind[size_t(y) * 140 + size_t(x)] = CellKind::unknown;
+  const TraversabilityMap map = map_of(spec, kind);
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of({6.05, 2.05}))});
+  for (const double weight : {0.0, 0.1}) {
+    FrontierParams params;
+    params.unknown_gain = weight;
+    std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+    ASSERT_EQ(clusters.size(), 2u);
+    score_frontiers(map, dist, params, clusters);
+    const bool doorway_first = clusters[0].centroid_m.x() > 6.0;
+    const FrontierCluster& doorway = clusters[doorway_first ? 0 : 1];
+    const FrontierCluster& pocket = clusters[doorway_first ? 1 : 0];
+    EXPECT_EQ(doorway_first, weight > 0.0)
+        << "unknown gain " << weight << ": doorway " << doorway.cells.size() << " cells, "
+        << doorway.unknown_in_view << " unknown, path " << doorway.path_m << " m; pocket "
+        << pocket.cells.size() << " cells, " << pocket.unknown_in_view << " unknown, path "
+        << pocket.path_m << " m";
+    if (weight == 0.0) {
+      EXPECT_EQ(doorway.unknown_in_view, 0u);  // not counted
+      continue;
+    }
+    EXPECT_LE(pocket.unknown_in_view, 32u);
+    // The room behind the doorway as far as unknown_range_m, the wall hiding the rest: less
+    // than the view's whole sector past the near limit (50 deg, 0.9-3.0 m: 357 cells).
+    EXPECT_GT(doorway.unknown_in_view, 100u);
+    EXPECT_LT(doorway.unknown_in_view, 357u);
+  }
+}
+
+TEST(Frontiers, ALookRoundCountsTheUnknownRoundUpToTheWalls) {
+  // 8 x 8 m unknown but for the floor within 1 m of the robot at the middle: a look round sees
+  // the ring from the near limit (0.9 m, plus the camera's 0.15 m ahead of the centre) out to
+  // unknown_range_m (3 m, plus 0.15): pi (3.15^2 - 1.05^2) / 0.01 = 2771 cells, and cells the
+  // ring's edges cross count too (their length, 26 m, is 264 cells). A wall 2 m east of it,
+  // 4 m long, hides what lies behind it.
+  const CellSpec spec = room_spec(80, 80);
+  const Eigen::Vector2d robot(4.05, 4.05);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
+  for (size_t i = 0; i < kind.size(); ++i) {
+    const Eigen::Vector2d c(0.1 * double(i % 80) + 0.05, 0.1 * double(i / 80) + 0.05);
+    if ((c - robot).norm() <= 1.0) kind[i] = CellKind::floor;
+  }
+  const FrontierParams params;
+  const size_t open = unknown_round(map_of(spec, kind), robot, params);
+  EXPECT_GE(open, 2771u);
+  EXPECT_LE(open, 2771u + 264u);
+  for (int y = 20; y < 60; ++y) kind[size_t(y) * 80 + 60] = CellKind::obstacle;
+  const size_t walled = unknown_round(map_of(spec, kind), robot, params);
+  // Behind the wall (x > 6.1 m, within 3.15 m): about 250 cells, and the wall's own 40.
+  EXPECT_LT(walled, open - 150);
+  EXPECT_GT(walled, open - 450);
+}
+
 TEST(Frontiers, NoGoalStandsWithinTheRampClearanceOfAnInclinedRamp) {
   // The room of the first test with a 0.4 x 0.6 m patch of ramp cells where its nearest goal
   // would be (x 1.2-1.6, y 1.2-1.8), rising 3 cm a cell eastwards: the robot turns in place at
@@ -447,10 +515,12 @@ TEST(Explorer, ItsReportSaysWhereTheTimeWent) {
   // The unicycle moves exactly as commanded: the seconds driven forward and backward at the
   // controller's and the back-off's speeds give the track's length, the look round at the
   // start turns 2 pi at the full turn rate, and the states' and the motions' seconds each add
-  // up to the run's time.
+  // up to the run's time; each look round on the way (ExplorationOptions::look_round, on
+  // here) turns 2 pi more.
   FakeWorld world;
   const ControllerParams controller;
-  const ExplorationOptions options;
+  ExplorationOptions options;
+  options.look_round = true;
   Explorer explorer(controller, options, [&](bool) { return world.map(); });
   const double t = world.run(explorer, 900.0);
   const nlohmann::json report = explorer.report();
@@ -463,7 +533,12 @@ TEST(Explorer, ItsReportSaysWhereTheTimeWent) {
   // The last tick's command (the one that ended it) held for no time.
   EXPECT_NEAR(states, t - dt, 2 * dt) << report.dump(2);
   EXPECT_NEAR(motions, t - dt, 2 * dt);
-  EXPECT_NEAR(state["spin"].get<double>(), 2 * kPi / controller.max_turn_rate_radps, 2 * dt);
+  const int looks_round = report["looks_round"].get<int>();
+  // Measured: one, at 39 s beside the wall stub's end, the room behind it not yet seen.
+  EXPECT_GE(looks_round, 1) << report["targets"].dump();
+  EXPECT_NEAR(state["spin"].get<double>(),
+              (1 + looks_round) * 2 * kPi / controller.max_turn_rate_radps,
+              2 * dt * (1 + looks_round));
   EXPECT_GT(motion["turning_in_place"].get<double>(), state["spin"].get<double>());
   double track_m = 0.0;
   for (size_t i = 1; i < world.track.size(); ++i)

@@ -197,6 +197,8 @@ TEST(Mission, TheReportRecordsTheOptionsItRanWith) {
   EXPECT_EQ(o["goals-by-view"], true);
   EXPECT_DOUBLE_EQ(o["turn-cost"].get<double>(), 0.4);
   EXPECT_DOUBLE_EQ(o["ramp-cost"].get<double>(), 0.2 / 0.12);
+  EXPECT_DOUBLE_EQ(o["unknown-gain"].get<double>(), 0.1);
+  EXPECT_EQ(o["look-round"], false);
   EXPECT_EQ(o["level-ramps-are-floor"], false);
   EXPECT_DOUBLE_EQ(o["frontier-path-power"].get<double>(), 2.0);
   EXPECT_EQ(o["no-depth-noise"], true);

@@ -2,6 +2,7 @@
 # generated route (issue 9). Seed 1 meets the target (95 % of the reachable floor, every
 # victim) since session 28: 0.98 of the 26 m^2 reachable floor when the budget (401 s) ran out,
 # all 4 victims and 5 false ones; the navigation after it tipped over (README "Exploration").
+# Session 29 (the unknown each look would see in its gain): 0.98, 4 of 4, 3 false.
 # The expectations hold what it does now, so that a change that makes it worse shows.
 format: rescue-scenario/1
 name: explore_generated_3004
@@ -17,7 +18,9 @@ expect:
   # `time_budget` with 0.86, 4 victims and 4 false; seeds 1-4 0.861, 0.939, 0.835, 0.864 and
   # 4, 4, 3, 3 victims (4, 3, 4, 5 false). Session 28 (targets scored by the time they take:
   # turns in place and ramps): `time_budget` with 0.98, 4 victims and 5 false; seeds 1-4
-  # 0.982, 0.929, 0.925, 0.982 and 4, 3, 3, 4 victims (5, 5, 4, 4 false).
+  # 0.982, 0.929, 0.925, 0.982 and 4, 3, 3, 4 victims (5, 5, 4, 4 false). Session 29 (the
+  # unknown in view): `time_budget` with 0.98, 4 victims and 3 false, then the goal reached;
+  # seeds 1-4 0.979, 0.923, 0.982, 0.898 and 4 of 4 victims each (3, 4, 5, 5 false).
   - exploration.coverage >= 0.95
   - victims.found >= 4
   - victims.false_victims <= 5

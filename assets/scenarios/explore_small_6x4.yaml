@@ -13,7 +13,9 @@ expect:
   # false; seeds 1-12 (scripts/eval-explore) `explored` at 177-299 s, 0.978-1.000, 4 of 4 each,
   # 1 or 2 false. Session 28 (targets scored by the time they take): `explored` at 252 s with
   # 1.00, 4 of 4, none false; seeds 1-12 both targets in 11 (seed 4 `stuck` at 131 s with 0.93
-  # after five tilts at the east ramp), 12 false in all.
+  # after five tilts at the east ramp), 12 false in all. Session 29 (the unknown each look
+  # would see in its gain): `explored` at 173 s with 0.99, 4 of 4, 1 false; seeds 1-12 both
+  # targets in 12 (seed 7 `stuck` at 155 s with 0.97 and 4 of 4), 10 false in all.
   - exploration.stop_reason == "explored"
   - exploration.time_s <= 300
   - exploration.coverage >= 0.95

@@ -6,7 +6,8 @@
 # targets in 8 of 12 with these, 10 of 12 with session 24's defaults (README "Exploration"). Its
 # hashes were the ones explore_small_6x4 had before session 24, until session 25's odometry
 # heading (roll and pitch in the gyro's heading rate; no option brings the old one back). Since
-# session 26 it has that session's ramp rules too (fitted slopes, goals off the slopes).
+# session 26 it has that session's ramp rules too (fitted slopes, goals off the slopes), and
+# since session 29 the unknown in view in each target's gain.
 format: rescue-scenario/1
 name: explore_small_6x4_box
 description: The small arena's exploration on the floor box without localization or the two rules.
@@ -20,7 +21,8 @@ expect:
   # reachable floor seen, then eight targets given up in a row (frontiers its looks do not
   # clear); `explored` at 174 s before; session 26 `explored` at 231 s with 0.98; session 27
   # (goals by view) `stuck` at 120 s with 0.97, 4 of 4 and none false; session 28 (targets
-  # scored by time) `explored` at 209 s with 1.00, 4 of 4 and 1 false. Either ends
+  # scored by time) `explored` at 209 s with 1.00, 4 of 4 and 1 false; session 29 (the
+  # unknown in view) `explored` at 218 s with 1.00, 4 of 4 and none false. Either ends
   # it with the work done (the coverage and victims below); the budget or a tip-over does not.
   - exploration.stop_reason != "time_budget"
   - exploration.stop_reason != "tipped_over"
