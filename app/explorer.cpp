@@ -216,13 +216,9 @@ bool Explorer::look_round_wins(const Eigen::Vector2d& p, double best_score) cons
   const Eigen::Vector2i here = map_->cell_of(p);
   if (!map_->contains(here)) return false;
   const size_t i = map_->index(here);
-  if (!map_->free(i) || map_->kind(i) == CellKind::inclined_ramp || !map_->level_round(i)) {
+  if (!map_->free(i) || map_->kind(i) == CellKind::inclined_ramp || !map_->level_round(i) ||
+      near_rising_ramp(*map_, f.goal_ramp_clearance_m)[i]) {
     return false;
-  }
-  const double reach = std::floor(f.goal_ramp_clearance_m / map_->spec().resolution_m + 1e-9);
-  for (const Eigen::Vector2i& d : cell_disc(reach)) {
-    const Eigen::Vector2i q = here + d;
-    if (map_->contains(q) && map_->ramp_rises(map_->index(q))) return false;
   }
   const double gain = f.unknown_gain * double(unknown_round(*map_, p, f));
   const double cost = f.cost_offset_m + f.turn_cost_m_per_rad * 2.0 * M_PI;

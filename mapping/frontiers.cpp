@@ -109,6 +109,21 @@ size_t unknown_round(const TraversabilityMap& map, const Eigen::Vector2d& at_m,
                       params.unknown_range_m + params.camera_forward_m);
 }
 
+std::vector<std::uint8_t> near_rising_ramp(const TraversabilityMap& map, double clearance_m) {
+  const CellSpec& spec = map.spec();
+  std::vector<std::uint8_t> near(spec.cell_count(), 0);
+  const int reach = int(std::floor(clearance_m / spec.resolution_m + 1e-9));
+  const std::vector<Eigen::Vector2i> round = cell_disc(reach);
+  for (size_t i = 0; reach > 0 && i < near.size(); ++i) {
+    if (!map.ramp_rises(i)) continue;
+    for (const Eigen::Vector2i& d : round) {
+      const Eigen::Vector2i q = map.cell_at(i) + d;
+      if (map.contains(q)) near[map.index(q)] = 1;
+    }
+  }
+  return near;
+}
+
 // What find_frontiers marks a cell: not a frontier, one at the unknown's edge, one of the map's
 // assumed ground (FrontierParams::assumed_is_frontier), or already clustered.
 constexpr std::uint8_t kNotFrontier = 0, kEdgeFrontier = 1, kAssumedFrontier = 2, kClustered = 3;
@@ -189,18 +204,7 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
       if (d2 >= r_min * r_min && d2 <= r_max * r_max) ring.emplace_back(dx, dy);
     }
   }
-  // Cells within goal_ramp_clearance_m of a rising inclined-ramp cell, rounded down to whole
-  // cells (0.4 m on the 0.1 m grid: 4 cells).
-  std::vector<std::uint8_t> near_ramp(spec.cell_count(), 0);
-  const int reach = int(std::floor(params.goal_ramp_clearance_m / spec.resolution_m + 1e-9));
-  const std::vector<Eigen::Vector2i> round = cell_disc(reach);
-  for (size_t i = 0; reach > 0 && i < near_ramp.size(); ++i) {
-    if (!map.ramp_rises(i)) continue;
-    for (const Eigen::Vector2i& d : round) {
-      const Eigen::Vector2i q = map.cell_at(i) + d;
-      if (map.contains(q)) near_ramp[map.index(q)] = 1;
-    }
-  }
+  const std::vector<std::uint8_t> near_ramp = near_rising_ramp(map, params.goal_ramp_clearance_m);
   const bool by_view = params.goals_by_view;
   const double cos_half = std::cos(params.view_half_angle_deg * M_PI / 180.0);
   std::vector<GoalCandidate> candidates;

@@ -105,6 +105,11 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
 void score_frontiers(const TraversabilityMap& map, const std::vector<double>& distance_m,
                      const FrontierParams& params, std::vector<FrontierCluster>& clusters);
 
+// Per cell, 1 within clearance_m (rounded down to whole cells: 0.4 m on the 0.1 m grid is 4)
+// of an inclined-ramp cell that rises (TraversabilityMap::ramp_rises): where no goal stands
+// (FrontierParams::goal_ramp_clearance_m); 0 m: none.
+std::vector<std::uint8_t> near_rising_ramp(const TraversabilityMap& map, double clearance_m);
+
 // The unknown cells a look round (a turn in place through 360 deg) at at_m would see, as
 // unknown_in_view counts them (out to unknown_range_m, up to the first obstacle).
 size_t unknown_round(const TraversabilityMap& map, const Eigen::Vector2d& at_m,
