@@ -174,14 +174,14 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
       continue;
     }
     lead_target_ = false;
-    if (options_.look_round && !narrow_ && look_round_wins(p, c.score)) {
+    size_t unknown_round_cells = 0;
+    if (options_.look_round && !narrow_ && look_round_wins(p, c.score, unknown_round_cells)) {
       look_round_target_ = true;
       looked_round_m_.push_back(p);
       goal_m_ = look_at_m_ = p;
       ++selected_;
       if (targets_.size() < kMaxTargets) {
-        targets_.push_back(
-            {t_s, p, p, 0.0, 0, "running", false, unknown_round(*map_, p, options_.frontiers)});
+        targets_.push_back({t_s, p, p, 0.0, 0, "running", false, unknown_round_cells});
       }
       return true;
     }
@@ -207,7 +207,8 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
   return false;
 }
 
-bool Explorer::look_round_wins(const Eigen::Vector2d& p, double best_score) const {
+bool Explorer::look_round_wins(const Eigen::Vector2d& p, double best_score,
+                               size_t& unknown_cells) const {
   const FrontierParams& f = options_.frontiers;
   if (!(f.unknown_gain > 0.0)) return false;
   for (const Eigen::Vector2d& q : looked_round_m_) {
@@ -220,7 +221,8 @@ bool Explorer::look_round_wins(const Eigen::Vector2d& p, double best_score) cons
       near_rising_ramp(*map_, f.goal_ramp_clearance_m)[i]) {
     return false;
   }
-  const double gain = f.unknown_gain * double(unknown_round(*map_, p, f));
+  unknown_cells = unknown_round(*map_, p, f);
+  const double gain = f.unknown_gain * double(unknown_cells);
   const double cost = f.cost_offset_m + f.turn_cost_m_per_rad * 2.0 * M_PI;
   return gain / std::pow(cost, f.path_cost_power) > best_score;
 }

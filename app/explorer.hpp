@@ -104,8 +104,9 @@ struct ExplorationOptions {
   // stands before the next target: on entering a room it sees the room rather than one
   // frontier of it. Not on or within goal_ramp_clearance_m of a rising ramp, and not within
   // look_round_apart_m of an earlier look round. Needs unknown_gain > 0. Off by default: in
-  // the generated arena 4-6 looks round a run cost 0.03 of its coverage at 401 s, and on the
-  // floor box a turn in place slides the chassis (README "Exploration", session 29).
+  // the generated arena (4-6 looks round a run) the mean coverage at 401 s was 0.93 with
+  // them, 0.95 without (seeds 1-4), and on the floor box a turn in place slides the chassis
+  // (README "Exploration", session 29).
   bool look_round = false;
   double look_round_apart_m = 1.5;
   // Second looks: a victim the detector glimpsed too few times to report (the lead source's
@@ -192,8 +193,9 @@ class Explorer {
   // A lead not looked at yet, and a cell to look at it from: that target and its path (false:
   // none).
   bool choose_lead(const Pose2& pose, double t_s);
-  // A look round at p (look_round) scores higher than `best_score`, the best frontier's.
-  bool look_round_wins(const Eigen::Vector2d& p, double best_score) const;
+  // A look round at p (look_round) scores higher than `best_score`, the best frontier's;
+  // `unknown_cells` says what it would see where it was counted (unknown_round).
+  bool look_round_wins(const Eigen::Vector2d& p, double best_score, size_t& unknown_cells) const;
   // The current target is a lead the source still lists.
   bool lead_still_open() const;
   // The shortest path from the robot to goal_cell_ on the current map, as points (false: none).
