@@ -154,57 +154,80 @@ bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
   most_reachable_m2_ = std::max(most_reachable_m2_, reachable_area_m2_);
   score_frontiers(*map_, dist, options_.frontiers, clusters_);
   add_turn_costs(*map_, dist, previous, p, pose.yaw_rad, options_.frontiers, clusters_);
-  const int r = int(std::ceil(options_.give_up_radius_m / map_->spec().resolution_m));
-  for (const FrontierCluster& c : clusters_) {
-    if (c.goal_cell == kNone) break;  // the unreachable ones come last
-    const auto looked = std::find_if(looked_.begin(), looked_.end(), [&](const Looked& l) {
-      return (l.at_m - c.look_at_m).norm() <= kSameFrontierM;
-    });
-    if (looked != looked_.end() && (looked->times >= options_.max_attempts ||
-                                    looked->unreachable >= options_.max_unreachable)) {
-      // Looked at often enough: what is left there cannot be seen from where the robot goes.
-      const Eigen::Vector2i a = map_->cell_of(looked->at_m);
-      for (int dy = -r; dy <= r; ++dy) {
-        for (int dx = -r; dx <= r; ++dx) {
-          const Eigen::Vector2i q(a.x() + dx, a.y() + dy);
-          if (map_->contains(q) && (dx * dx + dy * dy) <= r * r) ignore_[map_->index(q)] = 1;
-        }
-      }
-      ++given_up_;
-      continue;
+  // Clusters looked at often enough are given up (given_up_here); of the rest, the best
+  // scored one or, with a tour, the first of the tour.
+  const FrontierCluster* chosen = nullptr;
+  if (options_.frontiers.tour) {
+    std::vector<size_t> open;
+    for (size_t k = 0; k < clusters_.size() && clusters_[k].goal_cell != kNone; ++k) {
+      if (!given_up_here(clusters_[k])) open.push_back(k);
     }
-    lead_target_ = false;
-    size_t unknown_round_cells = 0;
-    if (options_.look_round && !narrow_ && look_round_wins(p, c.score, unknown_round_cells)) {
-      look_round_target_ = true;
-      looked_round_m_.push_back(p);
-      goal_m_ = look_at_m_ = p;
-      ++selected_;
-      if (targets_.size() < kMaxTargets) {
-        targets_.push_back({t_s, p, p, 0.0, 0, "running", false, unknown_round_cells});
-      }
-      return true;
+    if (!open.empty()) {
+      const std::vector<size_t> tour = frontier_tour(*map_, clusters_, open, options_.frontiers,
+                                                     unknown_blocks(*map_, options_.frontiers));
+      chosen = &clusters_[tour.front()];
     }
-    goal_cell_ = c.goal_cell;
-    goal_m_ = map_->centre_of(goal_cell_);
-    look_at_m_ = c.look_at_m;
-    path_m_.clear();
-    for (size_t i = goal_cell_; i != kNone; i = previous[i]) {
-      path_m_.push_back(map_->centre_of(i));
+  } else {
+    for (const FrontierCluster& c : clusters_) {
+      if (c.goal_cell == kNone) break;  // the unreachable ones come last
+      if (given_up_here(c)) continue;
+      chosen = &c;
+      break;
     }
-    std::reverse(path_m_.begin(), path_m_.end());
-    path_next_ = 0;
+  }
+  if (!chosen) return false;
+  const FrontierCluster& c = *chosen;
+  lead_target_ = false;
+  size_t unknown_round_cells = 0;
+  if (options_.look_round && !narrow_ && look_round_wins(p, c.score, unknown_round_cells)) {
+    look_round_target_ = true;
+    looked_round_m_.push_back(p);
+    goal_m_ = look_at_m_ = p;
     ++selected_;
     if (targets_.size() < kMaxTargets) {
-      targets_.push_back({t_s, goal_m_, look_at_m_, c.path_m, c.cells.size(), "running", false,
-                          c.unknown_in_view});
+      targets_.push_back({t_s, p, p, 0.0, 0, "running", false, unknown_round_cells});
     }
-    leg_start_s_ = t_s;
-    leg_budget_s_ = options_.slack_s + 2.0 * c.path_m / controller_.speed_mps;
-    next_refresh_s_ = t_s + options_.replan_every_s;
     return true;
   }
-  return false;
+  goal_cell_ = c.goal_cell;
+  goal_m_ = map_->centre_of(goal_cell_);
+  look_at_m_ = c.look_at_m;
+  path_m_.clear();
+  for (size_t i = goal_cell_; i != kNone; i = previous[i]) {
+    path_m_.push_back(map_->centre_of(i));
+  }
+  std::reverse(path_m_.begin(), path_m_.end());
+  path_next_ = 0;
+  ++selected_;
+  if (targets_.size() < kMaxTargets) {
+    targets_.push_back(
+        {t_s, goal_m_, look_at_m_, c.path_m, c.cells.size(), "running", false, c.unknown_in_view});
+  }
+  leg_start_s_ = t_s;
+  leg_budget_s_ = options_.slack_s + 2.0 * c.path_m / controller_.speed_mps;
+  next_refresh_s_ = t_s + options_.replan_every_s;
+  return true;
+}
+
+bool Explorer::given_up_here(const FrontierCluster& c) {
+  const auto looked = std::find_if(looked_.begin(), looked_.end(), [&](const Looked& l) {
+    return (l.at_m - c.look_at_m).norm() <= kSameFrontierM;
+  });
+  if (looked == looked_.end() ||
+      (looked->times < options_.max_attempts && looked->unreachable < options_.max_unreachable)) {
+    return false;
+  }
+  // Looked at often enough: what is left there cannot be seen from where the robot goes.
+  const int r = int(std::ceil(options_.give_up_radius_m / map_->spec().resolution_m));
+  const Eigen::Vector2i a = map_->cell_of(looked->at_m);
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const Eigen::Vector2i q(a.x() + dx, a.y() + dy);
+      if (map_->contains(q) && (dx * dx + dy * dy) <= r * r) ignore_[map_->index(q)] = 1;
+    }
+  }
+  ++given_up_;
+  return true;
 }
 
 bool Explorer::look_round_wins(const Eigen::Vector2d& p, double best_score,

@@ -1,10 +1,11 @@
 #pragma once
 // Autonomous exploration, the mapping drive without a route: look round at the start, then
-// again and again pick the best frontier of the map as it is (mapping/frontiers.hpp), plan the
-// shortest path to a cell it can be seen from over the traversability map, drive there with
-// the study's controller (turn in place, then 0.2 m/s; slower on inclined ramps), face the
-// frontier and replan. Ends when no reachable frontier is left, or with the reason it cannot
-// go on (the mission's time budget ends it from outside).
+// again and again pick the best frontier of the map as it is (mapping/frontiers.hpp; or the
+// first of a tour through them, FrontierParams::tour), plan the shortest path to a cell it can
+// be seen from over the traversability map, drive there with the study's controller (turn in
+// place, then 0.2 m/s; slower on inclined ramps), face the frontier and replan. Ends when no
+// reachable frontier is left, or with the reason it cannot go on (the mission's time budget ends it
+// from outside).
 
 #include <array>
 #include <filesystem>
@@ -190,6 +191,9 @@ class Explorer {
   bool boxed_in() const { return reachable_area_m2_ < options_.enclosed_area_m2; }
   // One try of that on the map as refresh_map() makes it (with the margins narrow_ says).
   bool choose_on_map(const Pose2& pose, double t_s, bool final_check);
+  // The cluster's frontier was looked at (or its path closed) often enough: its cells round
+  // the look are left out from now on (ignore_), and it is counted given up.
+  bool given_up_here(const FrontierCluster& c);
   // A lead not looked at yet, and a cell to look at it from: that target and its path (false:
   // none).
   bool choose_lead(const Pose2& pose, double t_s);

@@ -169,6 +169,11 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   mission_cmd
+      ->add_option("--frontier-gain-cap", mission.exploration.frontiers.gain_cap_cells,
+                   "A frontier's cells count in its gain up to this many (FrontierParams)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  mission_cmd
       ->add_option("--unknown-gain", mission.exploration.frontiers.unknown_gain,
                    "Each unknown cell a target's look would see adds this much to its "
                    "frontier's gain (0: the frontier's cells alone; FrontierParams)")
@@ -198,6 +203,9 @@ int main(int argc, char** argv) {
           "Simulated seconds between two map rebuilds while exploring (ExplorationOptions)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  mission_cmd->add_flag("--tour,!--no-tour", mission.exploration.frontiers.tour,
+                        "Take the frontiers in the order of the cheapest tour through them, "
+                        "not the best scored first (FrontierParams)");
   mission_cmd->add_flag("--look-round", mission.exploration.look_round,
                         "Turn round where that sees more unknown ground than the best "
                         "frontier is worth (needs --unknown-gain above 0; ExplorationOptions)");

@@ -304,6 +304,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
     f.goals_by_view = exploration.boolean_or("goals_by_view", f.goals_by_view);
     f.turn_cost_m_per_rad = exploration.non_negative_or("turn_cost_m", f.turn_cost_m_per_rad);
     f.unknown_gain = exploration.non_negative_or("unknown_gain", f.unknown_gain);
+    f.tour = exploration.boolean_or("tour", f.tour);
+    f.gain_cap_cells = exploration.positive_integer_or("frontier_gain_cap", f.gain_cap_cells);
     m.exploration.narrow_to_finish =
         exploration.boolean_or("narrow_to_finish", m.exploration.narrow_to_finish);
     m.exploration.second_looks = exploration.boolean_or("second_looks", m.exploration.second_looks);

@@ -323,6 +323,7 @@ void add_turn_costs(const TraversabilityMap& map, const std::vector<double>& dis
       radians = turn(yaw_rad, first_m - robot_m) +
                 (arrive.norm() > 1e-9 ? turn(std::atan2(arrive.y(), arrive.x()), face) : 0.0);
     }
+    cluster.turn_rad = radians;
     cluster.score = cluster.gain / std::pow(cluster.path_m + params.cost_offset_m +
                                                 params.turn_cost_m_per_rad * radians,
                                             params.path_cost_power);
@@ -330,6 +331,122 @@ void add_turn_costs(const TraversabilityMap& map, const std::vector<double>& dis
   std::stable_sort(
       clusters.begin(), clusters.end(),
       [](const FrontierCluster& a, const FrontierCluster& b) { return a.score > b.score; });
+}
+
+std::vector<Eigen::Vector2d> unknown_blocks(const TraversabilityMap& map,
+                                            const FrontierParams& params) {
+  const CellSpec& spec = map.spec();
+  const int k = std::max(1, int(std::lround(params.tour_block_m / spec.resolution_m)));
+  std::vector<Eigen::Vector2d> stops;
+  for (int y0 = 0; y0 < spec.dims.y(); y0 += k) {
+    for (int x0 = 0; x0 < spec.dims.x(); x0 += k) {
+      int cells = 0, unknown = 0;
+      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+      for (int y = y0; y < std::min(y0 + k, spec.dims.y()); ++y) {
+        for (int x = x0; x < std::min(x0 + k, spec.dims.x()); ++x) {
+          ++cells;
+          if (map.kind(map.index({x, y})) != CellKind::unknown) continue;
+          ++unknown;
+          sum += map.centre_of(Eigen::Vector2i(x, y));
+        }
+      }
+      if (unknown > 0 && unknown >= params.tour_block_unknown * cells) {
+        stops.push_back(sum / double(unknown));
+      }
+    }
+  }
+  return stops;
+}
+
+std::vector<size_t> frontier_tour(const TraversabilityMap& map,
+                                  const std::vector<FrontierCluster>& clusters,
+                                  const std::vector<size_t>& candidates,
+                                  const FrontierParams& params,
+                                  const std::vector<Eigen::Vector2d>& unknown_stops) {
+  std::vector<size_t> stops;
+  for (const size_t k : candidates) {
+    if (int(stops.size()) == params.tour_max_clusters) break;
+    if (k < clusters.size() && clusters[k].goal_cell != SIZE_MAX) stops.push_back(k);
+  }
+  const size_t n = stops.size();
+  if (n <= 1) return stops;
+  // Stops 0..n-1 are the clusters' goals, n.. the unknown blocks. first[a]: the robot to stop
+  // a; leg[a][b]: stop a to stop b.
+  const size_t all = n + unknown_stops.size();
+  std::vector<double> first(all, std::numeric_limits<double>::infinity());
+  std::vector<size_t> goals(n);
+  std::vector<Eigen::Vector2d> at(all);
+  for (size_t a = 0; a < n; ++a) {
+    const FrontierCluster& c = clusters[stops[a]];
+    first[a] = c.path_m + params.turn_cost_m_per_rad * c.turn_rad;
+    goals[a] = c.goal_cell;
+    at[a] = map.centre_of(map.cell_at(c.goal_cell));
+  }
+  for (size_t v = 0; v < unknown_stops.size(); ++v) at[n + v] = unknown_stops[v];
+  // A goal the map joins to the robot but not to another (a way one-directional over a ramp's
+  // step) costs as a long detour, not infinity: tours stay comparable.
+  constexpr double kNoWayM = 1e4;
+  std::vector<std::vector<double>> leg(all, std::vector<double>(all, 0.0));
+  for (size_t a = 0; a < all; ++a) {
+    const std::vector<double> costs = a < n ? map.costs_to(goals[a], goals) : std::vector<double>{};
+    for (size_t b = 0; b < all; ++b) {
+      leg[a][b] =
+          a < n && b < n ? (std::isfinite(costs[b]) ? costs[b] : kNoWayM) : (at[a] - at[b]).norm();
+    }
+  }
+  const auto cost = [&](const std::vector<size_t>& order) {
+    double total = first[order[0]];
+    for (size_t s = 1; s < order.size(); ++s) total += leg[order[s - 1]][order[s]];
+    return total;
+  };
+  std::vector<size_t> best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (size_t start = 0; start < n; ++start) {
+    std::vector<size_t> order{start};
+    std::vector<std::uint8_t> used(all, 0);
+    used[start] = 1;
+    while (order.size() < all) {
+      size_t next = SIZE_MAX;
+      for (size_t b = 0; b < all; ++b) {
+        if (!used[b] && (next == SIZE_MAX || leg[order.back()][b] < leg[order.back()][next])) {
+          next = b;
+        }
+      }
+      used[next] = 1;
+      order.push_back(next);
+    }
+    const double c = cost(order);
+    if (c < best_cost) best_cost = c, best = order;
+  }
+  // Improve: move one stop elsewhere, or reverse a stretch, while the tour gets cheaper by
+  // more than rounding (a tour that starts at an unknown block costs infinity).
+  for (bool improved = true; improved;) {
+    improved = false;
+    for (size_t i = 0; i < all; ++i) {
+      for (size_t j = 0; j < all; ++j) {
+        if (i == j) continue;
+        std::vector<size_t> moved = best;
+        const size_t stop = moved[i];
+        moved.erase(moved.begin() + long(i));
+        moved.insert(moved.begin() + long(j), stop);
+        std::vector<size_t> reversed = best;
+        if (i < j) std::reverse(reversed.begin() + long(i), reversed.begin() + long(j) + 1);
+        for (const std::vector<size_t>* tried : {&moved, &reversed}) {
+          const double c = cost(*tried);
+          if (c < best_cost - 1e-6) {
+            best_cost = c, best = *tried;
+            improved = true;
+            break;
+          }
+        }
+      }
+    }
+  }
+  std::vector<size_t> order;
+  for (const size_t s : best) {
+    if (s < n) order.push_back(stops[s]);
+  }
+  return order;
 }
 
 }  // namespace rescue

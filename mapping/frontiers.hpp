@@ -20,7 +20,10 @@ struct FrontierParams {
   double view_min_m = 0.9;
   double view_max_m = 1.6;
   // A cluster's gain is its size in cells up to this many (a long frontier along an open
-  // hall is not worth a long drive more than a room's doorway).
+  // hall is not worth a long drive more than a room's doorway). `--frontier-gain-cap`: 150 in
+  // the large arena (session 30, seeds 1-4 at 1800 s) saw 0.963, 0.865, 0.741 and 0.807 of the
+  // floor against 0.868, 0.849, 0.826 and 0.870: room N1's inside, seen from its doorway,
+  // then outweighs the corridor ahead, but so do the rooms' leftovers 20 m back.
   int gain_cap_cells = 40;
   double cost_offset_m = 1.0;  // score = gain / (path_m + cost_offset_m)^path_cost_power
   // 1: a frontier twice as far is worth half as much. 2 keeps the robot on the frontiers near
@@ -76,6 +79,23 @@ struct FrontierParams {
   // cluster's cells alone (till session 29; README "Exploration").
   double unknown_gain = 0.1;
   double unknown_range_m = 3.0;
+  // Targets in the order of a tour (frontier_tour): the next target is the first of the
+  // cheapest open tour from the robot through the goals of the best tour_max_clusters
+  // clusters, not the best scored one. A greedy choice leaves a room's doorway behind for the
+  // frontier ahead down a corridor and drives back to it across the arena later (the large
+  // arena, session 30: room N1 seen only from its doorway at 295 s, and room S3 entered at
+  // 1556 s after a 23 m drive back). Off: the best score. Measured worse there (session 30,
+  // seeds 1-4 at 1800 s): 0.745, 0.795, 0.856 and 0.804 of the floor against 0.868, 0.849,
+  // 0.826 and 0.870 (why is not known yet: README "Exploration", session 30).
+  bool tour = false;
+  int tour_max_clusters = 16;
+  // The unknown ground is in the tour too, as stops it passes but never starts with: each
+  // square block of tour_block_m whose cells are at least tour_block_unknown unknown, at its
+  // unknown cells' centroid, its legs straight lines (the way there is not known). With the
+  // frontiers alone the tour cannot tell the corridor's frontier, the whole unseen arena
+  // behind it, from a room's doorway beside it (two stops, either order as cheap).
+  double tour_block_m = 3.6;
+  double tour_block_unknown = 0.5;
 };
 
 struct FrontierCluster {
@@ -87,6 +107,7 @@ struct FrontierCluster {
   size_t unknown_in_view = 0;   // unknown cells the look from the goal sees (unknown_gain)
   double gain = 0.0;            // what the score divides by the path's cost
   double score = 0.0;
+  double turn_rad = 0.0;  // the turns in place its drive takes (add_turn_costs)
 };
 
 // Frontier cells: walkable cells (floor, inclined or flat ramp) with an unknown 4-neighbour,
@@ -123,5 +144,24 @@ void add_turn_costs(const TraversabilityMap& map, const std::vector<double>& dis
                     const std::vector<size_t>& previous, const Eigen::Vector2d& robot_m,
                     double yaw_rad, const FrontierParams& params,
                     std::vector<FrontierCluster>& clusters);
+
+// The order to visit clusters in (indices into `clusters`, from `candidates`, reachable
+// ones in their order, the first tour_max_clusters of them): the open tour from the robot
+// through each one's goal cell that costs least, its first leg the cluster's path and turns
+// (path_m, and turn_rad at turn_cost_m_per_rad), goal to goal the map's path costs. Nearest
+// neighbour tours from each first cluster, the cheapest improved by moving one stop or
+// reversing a stretch until neither helps; ties kept in the candidates' order. The
+// unknown_stops are stops too, never the first, their legs straight lines; the order returned
+// holds the clusters only.
+std::vector<size_t> frontier_tour(const TraversabilityMap& map,
+                                  const std::vector<FrontierCluster>& clusters,
+                                  const std::vector<size_t>& candidates,
+                                  const FrontierParams& params,
+                                  const std::vector<Eigen::Vector2d>& unknown_stops = {});
+
+// The tour's stops on unknown ground (FrontierParams::tour_block_m, tour_block_unknown):
+// world x, y.
+std::vector<Eigen::Vector2d> unknown_blocks(const TraversabilityMap& map,
+                                            const FrontierParams& params);
 
 }  // namespace rescue

@@ -684,6 +684,23 @@ std::vector<double> TraversabilityMap::distances_from(const std::vector<size_t>&
   return dist;
 }
 
+std::vector<double> TraversabilityMap::costs_to(size_t source,
+                                                const std::vector<size_t>& targets) const {
+  std::vector<std::uint8_t> wanted(spec_.cell_count(), 0);
+  size_t left = 0;
+  for (const size_t t : targets) {
+    if (t < wanted.size() && !wanted[t]) wanted[t] = 1, ++left;
+  }
+  std::vector<double> dist;
+  std::vector<size_t> previous;
+  dijkstra({source}, dist, previous, [&](size_t i) { return wanted[i] && --left == 0; });
+  std::vector<double> costs;
+  for (const size_t t : targets) {
+    costs.push_back(t < dist.size() ? dist[t] : std::numeric_limits<double>::infinity());
+  }
+  return costs;
+}
+
 double TraversabilityMap::shortest_path_m(const Eigen::Vector2d& a_m,
                                           const Eigen::Vector2d& b_m) const {
   const Eigen::Vector2i a = cell_of(a_m), b = cell_of(b_m);

@@ -234,6 +234,9 @@ class TraversabilityMap {
   // sources and the cells not reached).
   std::vector<double> distances_from(const std::vector<size_t>& sources,
                                      std::vector<size_t>* previous = nullptr) const;
+  // The path costs (as distances_from counts them) from one cell to each of `targets`, in
+  // their order (infinity where there is none); the search stops once every target is reached.
+  std::vector<double> costs_to(size_t source, const std::vector<size_t>& targets) const;
   // Free cells reachable from a point (as shortest_path_m moves), as a mask per cell.
   std::vector<std::uint8_t> reachable_from(const Eigen::Vector2d& p_m) const;
   // The free cell nearest a point (breadth-first over cells, up to max_distance_m); false if

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -115,6 +116,83 @@ TEST(Frontiers, TheTurnCostPutsAFrontierAheadBeforeOneBehind) {
                                       << " then " << clusters[1].path_m << " m, scores "
                                       << clusters[0].score << " then " << clusters[1].score;
   }
+}
+
+TEST(Frontiers, TheTourTakesTheFrontierBehindBeforeTheTwoAhead) {
+  // 16 x 3 m of floor, the robot at x 8 m facing east; 2 x 5-cell unknown patches 3 m west of
+  // it and 3 m and 6 m east. The turn cost puts the near one ahead first; a tour that took it
+  // first would drive back past the robot for the one behind (about 3 + 3 + 9 m against
+  // 3 + 6 + 3 m): the tour takes the one behind first, then the two ahead in turn.
+  const CellSpec spec = room_spec(160, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int y = 13; y < 18; ++y) {
+    for (const int x0 : {49, 110, 140}) {
+      for (int x = x0; x < x0 + 2; ++x) kind[size_t(y) * 160 + size_t(x)] = CellKind::unknown;
+    }
+  }
+  const TraversabilityMap map = map_of(spec, kind);
+  const Eigen::Vector2d robot(8.05, 1.55);
+  std::vector<size_t> previous;
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of(robot))}, &previous);
+  FrontierParams params;
+  std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+  ASSERT_EQ(clusters.size(), 3u);
+  score_frontiers(map, dist, params, clusters);
+  add_turn_costs(map, dist, previous, robot, 0.0, params, clusters);
+  const auto x_of = [&](size_t k) { return clusters[k].centroid_m.x(); };
+  EXPECT_GT(x_of(0), 8.0) << "best scored: the one ahead";
+  const std::vector<size_t> tour = frontier_tour(map, clusters, {0, 1, 2}, params);
+  ASSERT_EQ(tour.size(), 3u);
+  EXPECT_LT(x_of(tour[0]), 8.0);
+  EXPECT_LT(x_of(tour[1]), x_of(tour[2]));
+  // The legs' costs: the search stops once its targets are reached, with a full one's costs.
+  const size_t g0 = clusters[0].goal_cell, g2 = clusters[2].goal_cell;
+  const std::vector<double> full = map.distances_from({g0});
+  const std::vector<double> legs = map.costs_to(g0, {g2, g0});
+  ASSERT_EQ(legs.size(), 2u);
+  EXPECT_DOUBLE_EQ(legs[0], full[g2]);
+  EXPECT_GT(legs[0], 3.0);
+  EXPECT_DOUBLE_EQ(legs[1], 0.0);
+  // At most tour_max_clusters stops, the first candidates.
+  params.tour_max_clusters = 2;
+  const std::vector<size_t> two = frontier_tour(map, clusters, {0, 1, 2}, params);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(std::count(two.begin(), two.end(), 2u), 0);
+}
+
+TEST(Frontiers, TheUnknownGroundInTheTourPutsAPocketBehindBeforeTheWayOn) {
+  // 20 x 3 m, the robot at x 8 m facing east: all unknown from x 11 m on (the way on), and a
+  // 2 x 5-cell unknown pocket at x 3.5 m behind it. With the two frontiers alone the tour
+  // takes the nearer one ahead first (either order drives the same leg between them); with
+  // the unknown ground's blocks in the tour, which it must cross after either, the pocket.
+  const CellSpec spec = room_spec(200, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 110; x < 200; ++x) kind[size_t(y) * 200 + size_t(x)] = CellKind::unknown;
+    if (y >= 13 && y < 18) {
+      for (int x = 35; x < 37; ++x) kind[size_t(y) * 200 + size_t(x)] = CellKind::unknown;
+    }
+  }
+  const TraversabilityMap map = map_of(spec, kind);
+  const Eigen::Vector2d robot(8.05, 1.55);
+  std::vector<size_t> previous;
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of(robot))}, &previous);
+  const FrontierParams params;
+  std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+  ASSERT_EQ(clusters.size(), 2u);
+  score_frontiers(map, dist, params, clusters);
+  add_turn_costs(map, dist, previous, robot, 0.0, params, clusters);
+  const std::vector<Eigen::Vector2d> blocks = unknown_blocks(map, params);
+  // Blocks from x 10.8, 14.4 and 18.0 m (the first: 34 of its 36 columns unknown, x 11.0-14.4).
+  ASSERT_EQ(blocks.size(), 3u);
+  EXPECT_NEAR(blocks[0].x(), 12.7, 1e-9);
+  EXPECT_TRUE(std::all_of(blocks.begin(), blocks.end(),
+                          [](const Eigen::Vector2d& b) { return b.x() > 11.0; }));
+  const auto x_of = [&](size_t k) { return clusters[k].centroid_m.x(); };
+  EXPECT_GT(x_of(frontier_tour(map, clusters, {0, 1}, params).front()), 8.0);
+  const std::vector<size_t> tour = frontier_tour(map, clusters, {0, 1}, params, blocks);
+  ASSERT_EQ(tour.size(), 2u);  // the clusters only
+  EXPECT_LT(x_of(tour[0]), 8.0);
 }
 
 TEST(Frontiers, TheUnknownInViewPutsADoorwayBeforeAPocketInASeenRoom) {

@@ -199,6 +199,8 @@ TEST(Mission, TheReportRecordsTheOptionsItRanWith) {
   EXPECT_DOUBLE_EQ(o["ramp-cost"].get<double>(), 0.2 / 0.12);
   EXPECT_DOUBLE_EQ(o["unknown-gain"].get<double>(), 0.1);
   EXPECT_EQ(o["look-round"], false);
+  EXPECT_EQ(o["tour"], false);
+  EXPECT_EQ(o["frontier-gain-cap"], 40);
   EXPECT_EQ(o["level-ramps-are-floor"], false);
   EXPECT_DOUBLE_EQ(o["frontier-path-power"].get<double>(), 2.0);
   EXPECT_EQ(o["no-depth-noise"], true);

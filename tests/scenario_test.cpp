@@ -71,7 +71,7 @@ localization: {wall_match: false}
 exploration: {level_ramps_are_floor: false, look_at_start: false, frontier_path_power: 2,
               narrow_to_finish: true, fitted_ramp_slopes: false, goal_ramp_clearance_m: 0.3,
               goals_by_view: false, turn_cost_m: 0.4, ramp_cost: 1.25, unknown_gain: 0.3,
-              look_round: true}
+              look_round: true, tour: true, frontier_gain_cap: 60}
 expect:
   - route_completed == true
 )"));
@@ -102,6 +102,8 @@ expect:
   EXPECT_DOUBLE_EQ(s.mission.exploration.ramp_cost_factor, 1.25);
   EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.unknown_gain, 0.3);
   EXPECT_TRUE(s.mission.exploration.look_round);
+  EXPECT_TRUE(s.mission.exploration.frontiers.tour);
+  EXPECT_EQ(s.mission.exploration.frontiers.gain_cap_cells, 60);
   EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.path_cost_power, 2.0);
   EXPECT_TRUE(s.mission.exploration.narrow_to_finish);
   EXPECT_FALSE(s.mission.exploration.second_looks);
