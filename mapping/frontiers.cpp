@@ -425,19 +425,19 @@ std::vector<size_t> frontier_tour(const TraversabilityMap& map,
     for (size_t i = 0; i < all; ++i) {
       for (size_t j = 0; j < all; ++j) {
         if (i == j) continue;
-        std::vector<size_t> moved = best;
-        const size_t stop = moved[i];
-        moved.erase(moved.begin() + long(i));
-        moved.insert(moved.begin() + long(j), stop);
-        std::vector<size_t> reversed = best;
-        if (i < j) std::reverse(reversed.begin() + long(i), reversed.begin() + long(j) + 1);
-        for (const std::vector<size_t>* tried : {&moved, &reversed}) {
-          const double c = cost(*tried);
-          if (c < best_cost - 1e-6) {
-            best_cost = c, best = *tried;
-            improved = true;
-            break;
-          }
+        std::vector<size_t> tried = best;
+        const size_t stop = tried[i];
+        tried.erase(tried.begin() + long(i));
+        tried.insert(tried.begin() + long(j), stop);
+        double c = cost(tried);
+        if (!(c < best_cost - 1e-6) && i < j) {
+          tried = best;  // the stretch from i to j reversed
+          std::reverse(tried.begin() + long(i), tried.begin() + long(j) + 1);
+          c = cost(tried);
+        }
+        if (c < best_cost - 1e-6) {
+          best_cost = c, best = std::move(tried);
+          improved = true;
         }
       }
     }
