@@ -17,7 +17,6 @@ constexpr size_t kNone = std::numeric_limits<size_t>::max();
 // the goal was chosen for (m).
 constexpr double kSameFrontierM = 0.3;
 constexpr double kGoalToleranceM = 0.15;
-constexpr double kFacedDeg = 10.0;  // facing the frontier within this ends the turn
 // A lead this near one tried before is that one (the tracker's merge radius).
 constexpr double kSameLeadM = 0.6;
 // The sight line to a lead ends this short of its point: the figure's own cells (a sitting
@@ -432,8 +431,11 @@ Twist Explorer::drive_to(const Pose2& pose, const Eigen::Vector2d& target) const
   const double error = wrap_angle_rad(std::atan2(d.y(), d.x()) - pose.yaw_rad);
   Twist twist;
   twist.omega_radps = RouteFollower::turn_rate(controller_, error);
-  if (std::abs(error) <= deg_to_rad(controller_.turn_in_place_above_deg)) {
-    const bool on_ramp = map_ && map_->kind_at({pose.x_m, pose.y_m}) == CellKind::inclined_ramp;
+  const bool on_ramp = map_ && map_->kind_at({pose.x_m, pose.y_m}) == CellKind::inclined_ramp;
+  const double in_place_above_deg = on_ramp || options_.turn_in_place_above_deg <= 0.0
+                                        ? controller_.turn_in_place_above_deg
+                                        : options_.turn_in_place_above_deg;
+  if (std::abs(error) <= deg_to_rad(in_place_above_deg)) {
     twist.v_mps =
         on_ramp ? std::min(options_.ramp_speed_mps, controller_.speed_mps) : controller_.speed_mps;
   }
@@ -619,7 +621,7 @@ Twist Explorer::command(const Pose2& pose, double t_s, double pitch_rad, double 
     case State::look: {
       const Eigen::Vector2d d = look_at_m_ - p;
       const double error = wrap_angle_rad(std::atan2(d.y(), d.x()) - pose.yaw_rad);
-      if (std::abs(error) <= deg_to_rad(kFacedDeg)) {
+      if (std::abs(error) <= deg_to_rad(options_.look_faced_deg)) {
         state_ = State::hold;
         until_s_ = t_s + (lead_target_ ? options_.lead_hold_s : options_.look_hold_s);
         break;

@@ -29,11 +29,19 @@ struct ExplorationOptions {
   double budget_s = 0.0;
   double replan_every_s = 4.0;  // while driving, the map is rebuilt and the target checked
   double spin_deg = 360.0;      // the look round at the start
-  double look_hold_s = 1.0;     // standing at a goal facing its frontier
+  // At a goal the robot turns to face its frontier cell until within look_faced_deg of it
+  // (the camera sees 29 deg to either side), then stands look_hold_s (the metric map takes a
+  // frame at 10 Hz, the detector at 5 Hz).
+  double look_faced_deg = 10.0;
+  double look_hold_s = 1.0;
   // The camera sees nothing nearer than 0.8 m: the ground within this of the start, which the
   // robot stands on, is taken for floor at its height where the map has not seen it.
   double start_radius_m = 0.9;
   double lookahead_m = 2.0;  // a straight leg follows the path at most this far
+  // Off inclined ramps, the robot drives on while turning up to this heading error and turns
+  // in place above it (0: the controller's turn_in_place_above_deg, as on ramps; a skid-steer
+  // robot turning on a slope slides down it).
+  double turn_in_place_above_deg = 0.0;
   double ramp_speed_mps = 0.12;
   double slack_s = 15.0;  // a leg not done in slack_s plus twice its length at speed is stuck
   double backoff_s = 2.0;

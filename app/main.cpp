@@ -203,6 +203,27 @@ int main(int argc, char** argv) {
           "Simulated seconds between two map rebuilds while exploring (ExplorationOptions)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  mission_cmd
+      ->add_option("--look-faced", mission.exploration.look_faced_deg,
+                   "At a goal, facing the frontier within this ends the turn (deg; "
+                   "ExplorationOptions)")
+      ->check(CLI::Range(0.5, 29.0))
+      ->capture_default_str();
+  mission_cmd
+      ->add_option("--look-hold", mission.exploration.look_hold_s,
+                   "Seconds the robot stands at a goal facing its frontier (ExplorationOptions)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  mission_cmd
+      ->add_option("--turn-in-place-above", mission.exploration.turn_in_place_above_deg,
+                   "Exploring off inclined ramps, turn in place above this heading error (deg; "
+                   "0: the robot file's controller; ExplorationOptions)")
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
+  mission_cmd->add_flag("--level-ramp-goals,!--no-level-ramp-goals",
+                        mission.exploration.frontiers.level_ramp_goals,
+                        "Goals on inclined-ramp cells that do not rise (a platform's top "
+                        "labelled ramp; FrontierParams)");
   mission_cmd->add_flag("--tour,!--no-tour", mission.exploration.frontiers.tour,
                         "Take the frontiers in the order of the cheapest tour through them, "
                         "not the best scored first (FrontierParams)");
@@ -546,6 +567,14 @@ int main(int argc, char** argv) {
       ->add_flag("--drops", trav_options.drops,
                  "With --heights: 'v' on the cells beside a drop (their margins block)")
       ->needs("--heights");
+  trav_cmd->add_flag("--frontiers", trav_options.frontiers,
+                     "List the frontier clusters in the region: the goal the explorer would "
+                     "take for each from the reachability's point, or why none");
+  bool trav_level_goals = false;
+  CLI::Option* trav_level_goals_flag =
+      trav_cmd->add_flag("--level-ramp-goals,!--no-level-ramp-goals", trav_level_goals,
+                         "With --frontiers: goals on ramp cells that do not rise (default: as "
+                         "the run had it; FrontierParams)");
   bool trav_no_victims = false;
   trav_cmd->add_flag("--no-victims", trav_no_victims,
                      "Leave the found victims out (the explorer marks them as obstacles)");
@@ -671,6 +700,7 @@ int main(int argc, char** argv) {
       trav_options.fitted_ramp_slopes_given = trav_fitted->count() > 0;
       trav_options.level_ramps_given = trav_level->count() > 0;
       trav_options.robot_radius_given = trav_radius->count() > 0;
+      if (trav_level_goals_flag->count() > 0) trav_options.level_ramp_goals = trav_level_goals;
       return run_traversability_command(trav_options);
     }
     if (*topo_cmd) {

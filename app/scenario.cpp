@@ -305,6 +305,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     f.turn_cost_m_per_rad = exploration.non_negative_or("turn_cost_m", f.turn_cost_m_per_rad);
     f.unknown_gain = exploration.non_negative_or("unknown_gain", f.unknown_gain);
     f.tour = exploration.boolean_or("tour", f.tour);
+    f.level_ramp_goals = exploration.boolean_or("level_ramp_goals", f.level_ramp_goals);
     f.gain_cap_cells = exploration.positive_integer_or("frontier_gain_cap", f.gain_cap_cells);
     m.exploration.narrow_to_finish =
         exploration.boolean_or("narrow_to_finish", m.exploration.narrow_to_finish);
@@ -317,6 +318,18 @@ Scenario load_scenario(const std::filesystem::path& path) {
         exploration.fail("ramp_cost", "expected a number from 1 to 100");
       }
     }
+    const auto degrees_in = [&](const char* field, double& value, double low, double high,
+                                const char* expected) {
+      if (!exploration.has(field)) return;
+      value = exploration.number_or(field, value);
+      if (!(value >= low && value <= high)) exploration.fail(field, expected);
+    };
+    degrees_in("look_faced_deg", m.exploration.look_faced_deg, 0.5, 29.0,
+               "expected degrees from 0.5 to 29");
+    degrees_in("turn_in_place_above_deg", m.exploration.turn_in_place_above_deg, 0.0, 90.0,
+               "expected degrees from 0 to 90");
+    m.exploration.look_hold_s =
+        exploration.non_negative_or("look_hold_s", m.exploration.look_hold_s);
     if (exploration.has("frontier_path_power")) {
       f.path_cost_power = exploration.number_or("frontier_path_power", f.path_cost_power);
       if (!(f.path_cost_power >= 1.0 && f.path_cost_power <= 4.0)) {

@@ -9,6 +9,7 @@
 
 #include "app/explorer.hpp"
 #include "app/topology_cmd.hpp"
+#include "mapping/frontiers.hpp"
 #include "mapping/topology.hpp"
 
 namespace rescue {
@@ -29,6 +30,50 @@ char kind_letter(CellKind k) {
       return '#';
   }
   return '?';
+}
+
+// The clusters with a cell between c0 and c1, with their goals from `from` or why none.
+void print_frontiers(const TraversabilityMap& map, const Eigen::Vector2d& from,
+                     const Eigen::Vector2i& c0, const Eigen::Vector2i& c1,
+                     const FrontierParams& params) {
+  const std::vector<double> distance_m = map.distances_from({map.index(map.cell_of(from))});
+  std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+  score_frontiers(map, distance_m, params, clusters);
+  size_t shown = 0;
+  for (const FrontierCluster& cluster : clusters) {
+    Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+    bool inside = false;
+    for (const size_t i : cluster.cells) {
+      const Eigen::Vector2i c = map.cell_at(i);
+      inside = inside || (c.x() >= c0.x() && c.x() <= c1.x() && c.y() >= c0.y() && c.y() <= c1.y());
+      lo = lo.cwiseMin(map.centre_of(c));
+      hi = hi.cwiseMax(map.centre_of(c));
+    }
+    if (!inside) continue;
+    ++shown;
+    std::printf(
+        "frontier: %zu cells round (%.2f, %.2f), x %.2f-%.2f, y %.2f-%.2f: ", cluster.cells.size(),
+        cluster.centroid_m.x(), cluster.centroid_m.y(), lo.x(), hi.x(), lo.y(), hi.y());
+    if (cluster.goal_cell != SIZE_MAX) {
+      const Eigen::Vector2d g = map.centre_of(map.cell_at(cluster.goal_cell));
+      std::printf("goal (%.2f, %.2f), path %.2f m, looking at (%.2f, %.2f), score %.2f\n", g.x(),
+                  g.y(), cluster.path_m, cluster.look_at_m.x(), cluster.look_at_m.y(),
+                  cluster.score);
+      continue;
+    }
+    const GoalRefusals why = explain_goals(map, distance_m, params, cluster);
+    std::printf(
+        "no goal; of %zu (frontier cell, view ring cell) pairs: %zu not free, %zu not reached, "
+        "%zu on an inclined ramp, %zu not level round, %zu near a rising ramp, %zu unseen "
+        "looking at assumed ground, %zu nearer than the camera's lower edge, %zu behind an "
+        "obstacle, %zu hidden by a surface above the line of sight, %zu usable\n",
+        why.tried, why.blocked, why.unreached, why.on_ramp, why.not_level, why.near_ramp,
+        why.from_unseen, why.too_near, why.behind_obstacle, why.below_surface, why.usable);
+  }
+  std::printf(
+      "frontiers: %zu of %zu clusters in the region, goals from (%.2f, %.2f) (the explorer's "
+      "given-up frontiers, tilt spots and assumed start are not in the saved maps)\n",
+      shown, clusters.size(), from.x(), from.y());
 }
 
 }  // namespace
@@ -67,6 +112,15 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
       // Reports before session 28 had no ramp cost: their runs counted ramps as the floor.
       exploration.ramp_cost_factor =
           o.contains("ramp-cost") ? field("ramp-cost", false).get<double>() : 1.0;
+      // The goal rules, in reports since sessions 24-27.
+      FrontierParams& f = exploration.frontiers;
+      if (o.contains("goals-by-view")) f.goals_by_view = field("goals-by-view", true).get<bool>();
+      if (o.contains("look-at-start"))
+        f.assumed_is_frontier = field("look-at-start", true).get<bool>();
+      if (o.contains("level-ramp-goals"))
+        f.level_ramp_goals = field("level-ramp-goals", true).get<bool>();
+      if (o.contains("goal-ramp-clearance"))
+        f.goal_ramp_clearance_m = field("goal-ramp-clearance", false).get<double>();
       rules = "the run's own (report.json options)";
     }
     if (options.with_victims) {
@@ -175,6 +229,8 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
       rules.c_str(), params.fitted_ramp_slopes ? "on" : "off",
       params.level_ramps_are_floor ? "on" : "off", params.robot_radius_m,
       exploration.path_clearance_m, exploration.ramp_cost_factor);
+  if (options.level_ramp_goals) exploration.frontiers.level_ramp_goals = *options.level_ramp_goals;
+  if (options.frontiers) print_frontiers(map, from, c0, c1, exploration.frontiers);
   return 0;
 }
 

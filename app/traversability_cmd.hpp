@@ -33,7 +33,12 @@ struct TraversabilityCommandOptions {
   // Over that, 'v' on the walkable cells beside a drop (a platform's or a ramp's side): with
   // the obstacles, the cells whose margins block.
   bool drops = false;
-  double track_radius_m = 0.25;  // TopologyOptions::track_radius_m
+  // The frontier clusters with a cell in the region, each with the goal score_frontiers gives
+  // it from the reachability's point, or why it has none (explain_goals); the goal rules are
+  // the run's own (goals-by-view, goal-ramp-clearance, look-at-start).
+  bool frontiers = false;
+  std::optional<bool> level_ramp_goals;  // FrontierParams::level_ramp_goals; empty: the run's
+  double track_radius_m = 0.25;          // TopologyOptions::track_radius_m
 };
 
 // Prints the legend, the region's rows (north at the top) and the areas; returns 0, or 2 for

@@ -100,6 +100,50 @@ struct GoalCandidate {
   double path_m;
 };
 
+// The first rule that keeps cell gi, at `ring_m` from frontier cell f, from being its goal.
+enum class Refusal {
+  none,
+  blocked,
+  unreached,
+  on_ramp,
+  not_level,
+  near_ramp,
+  from_unseen,
+  too_near
+};
+Refusal goal_refusal(const TraversabilityMap& map, const std::vector<double>& distance_m,
+                     const std::vector<std::uint8_t>& near_ramp, const FrontierParams& params,
+                     size_t f, size_t gi, double ring_m) {
+  if (!map.free(gi)) return Refusal::blocked;
+  if (!std::isfinite(distance_m[gi])) return Refusal::unreached;
+  // Not on or beside an inclined ramp: the robot turns in place at its goal, and on a slope
+  // it slides (goal_ramp_clearance_m).
+  if (map.kind(gi) == CellKind::inclined_ramp && (!params.level_ramp_goals || map.ramp_rises(gi)))
+    return Refusal::on_ramp;
+  if (!map.level_round(gi)) return Refusal::not_level;
+  if (near_ramp[gi]) return Refusal::near_ramp;
+  // Unseen ground is looked at from seen ground: from within it the camera looks out, and
+  // the cells nearer than its blind range stay unseen.
+  if (params.assumed_is_frontier && map.assumed(f) && map.unseen(gi)) return Refusal::from_unseen;
+  if (params.goals_by_view && ring_m < near_limit_m(map, gi, f, params)) return Refusal::too_near;
+  return Refusal::none;
+}
+
+// The view ring's cell offsets: between view_min_m and view_max_m of a cell.
+std::vector<Eigen::Vector2i> view_ring(const CellSpec& spec, const FrontierParams& params) {
+  const double r_min = params.view_min_m / spec.resolution_m;
+  const double r_max = params.view_max_m / spec.resolution_m;
+  std::vector<Eigen::Vector2i> ring;
+  const int r = int(std::ceil(r_max));
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const double d2 = dx * dx + dy * dy;
+      if (d2 >= r_min * r_min && d2 <= r_max * r_max) ring.emplace_back(dx, dy);
+    }
+  }
+  return ring;
+}
+
 }  // namespace
 
 size_t unknown_round(const TraversabilityMap& map, const Eigen::Vector2d& at_m,
@@ -194,16 +238,7 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
 void score_frontiers(const TraversabilityMap& map, const std::vector<double>& distance_m,
                      const FrontierParams& params, std::vector<FrontierCluster>& clusters) {
   const CellSpec& spec = map.spec();
-  const double r_min = params.view_min_m / spec.resolution_m;
-  const double r_max = params.view_max_m / spec.resolution_m;
-  std::vector<Eigen::Vector2i> ring;
-  const int r = int(std::ceil(r_max));
-  for (int dy = -r; dy <= r; ++dy) {
-    for (int dx = -r; dx <= r; ++dx) {
-      const double d2 = dx * dx + dy * dy;
-      if (d2 >= r_min * r_min && d2 <= r_max * r_max) ring.emplace_back(dx, dy);
-    }
-  }
+  const std::vector<Eigen::Vector2i> ring = view_ring(spec, params);
   const std::vector<std::uint8_t> near_ramp = near_rising_ramp(map, params.goal_ramp_clearance_m);
   const bool by_view = params.goals_by_view;
   const double cos_half = std::cos(params.view_half_angle_deg * M_PI / 180.0);
@@ -223,19 +258,9 @@ void score_frontiers(const TraversabilityMap& map, const std::vector<double>& di
         const Eigen::Vector2i g = fc + d;
         if (!map.contains(g)) continue;
         const size_t gi = map.index(g);
-        // Not on or beside an inclined ramp: the robot turns in place at its goal, and on a
-        // slope it slides (goal_ramp_clearance_m).
-        if (!std::isfinite(distance_m[gi]) || !map.free(gi) ||
-            map.kind(gi) == CellKind::inclined_ramp || !map.level_round(gi) || near_ramp[gi]) {
+        const double ring_m = d.cast<double>().norm() * spec.resolution_m;
+        if (goal_refusal(map, distance_m, near_ramp, params, f, gi, ring_m) != Refusal::none)
           continue;
-        }
-        // Unseen ground is looked at from seen ground: from within it the camera looks out,
-        // and the cells nearer than its blind range stay unseen.
-        if (params.assumed_is_frontier && map.assumed(f) && map.unseen(gi)) continue;
-        if (by_view &&
-            d.cast<double>().norm() * spec.resolution_m < near_limit_m(map, gi, f, params)) {
-          continue;
-        }
         candidates.push_back({gi, f, distance_m[gi]});
       }
     }
@@ -447,6 +472,53 @@ std::vector<size_t> frontier_tour(const TraversabilityMap& map,
     if (s < n) order.push_back(stops[s]);
   }
   return order;
+}
+
+GoalRefusals explain_goals(const TraversabilityMap& map, const std::vector<double>& distance_m,
+                           const FrontierParams& params, const FrontierCluster& cluster) {
+  const std::vector<Eigen::Vector2i> ring = view_ring(map.spec(), params);
+  const std::vector<std::uint8_t> near_ramp = near_rising_ramp(map, params.goal_ramp_clearance_m);
+  GoalRefusals out;
+  for (const size_t f : cluster.cells) {
+    for (const Eigen::Vector2i& d : ring) {
+      const Eigen::Vector2i g = map.cell_at(f) + d;
+      if (!map.contains(g)) continue;
+      const size_t gi = map.index(g);
+      ++out.tried;
+      const double ring_m = d.cast<double>().norm() * map.spec().resolution_m;
+      switch (goal_refusal(map, distance_m, near_ramp, params, f, gi, ring_m)) {
+        case Refusal::blocked:
+          ++out.blocked;
+          break;
+        case Refusal::unreached:
+          ++out.unreached;
+          break;
+        case Refusal::on_ramp:
+          ++out.on_ramp;
+          break;
+        case Refusal::not_level:
+          ++out.not_level;
+          break;
+        case Refusal::near_ramp:
+          ++out.near_ramp;
+          break;
+        case Refusal::from_unseen:
+          ++out.from_unseen;
+          break;
+        case Refusal::too_near:
+          ++out.too_near;
+          break;
+        case Refusal::none:
+          if (in_sight(map, gi, f, params, params.goals_by_view)) {
+            ++out.usable;
+          } else {
+            ++(in_sight(map, gi, f, params, false) ? out.below_surface : out.behind_obstacle);
+          }
+          break;
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace rescue

@@ -45,6 +45,12 @@ struct FrontierParams {
   // wheels (0.25 m) plus the goal tolerance (0.15 m), rounded down to whole cells; 0: only
   // the ramp's own cells.
   double goal_ramp_clearance_m = 0.4;
+  // Goals on inclined-ramp cells that do not rise (TraversabilityMap::ramp_rises: a
+  // platform's top the network labels ramp), level round and beyond goal_ramp_clearance_m of
+  // the cells that do. Off: no goal on any inclined-ramp cell; the large arena's corridor
+  // bridge, its platform labelled ramp, then has no goal in sight of the unknown past its top
+  // (`rescue traversability --frontiers`: every goal refused as on a ramp, session 31).
+  bool level_ramp_goals = false;
   // The camera, as the goals are chosen: ahead of the robot's centre, its height above the
   // ground the robot stands on (the P3-AT's mount: 0.15 m ahead, 0.2 m above the chassis'
   // centre, which is 0.175 m up), and how much farther
@@ -125,6 +131,25 @@ std::vector<FrontierCluster> find_frontiers(const TraversabilityMap& map,
 // and score; then sorts the clusters best first (unreachable ones last, score 0).
 void score_frontiers(const TraversabilityMap& map, const std::vector<double>& distance_m,
                      const FrontierParams& params, std::vector<FrontierCluster>& clusters);
+
+// Why a cluster has the goal it has, or none: each pair of one of its cells and a cell of the
+// view ring round it (view_min_m to view_max_m) counted by the first rule of score_frontiers'
+// that the ring's cell fails as a goal for it, or as usable (in sight, a goal it could have).
+struct GoalRefusals {
+  size_t tried = 0;            // pairs inside the map
+  size_t blocked = 0;          // not free: an obstacle, unknown, or blocked by the margins
+  size_t unreached = 0;        // free, with no path from the robot
+  size_t on_ramp = 0;          // on an inclined ramp
+  size_t not_level = 0;        // not level round (TraversabilityMap::level_round)
+  size_t near_ramp = 0;        // within goal_ramp_clearance_m of a rising ramp
+  size_t from_unseen = 0;      // unseen ground looking at assumed ground
+  size_t too_near = 0;         // nearer than the camera's lower edge meets the cell (goals_by_view)
+  size_t behind_obstacle = 0;  // an obstacle cell on the line of sight
+  size_t below_surface = 0;    // a known surface above the camera's line (goals_by_view)
+  size_t usable = 0;
+};
+GoalRefusals explain_goals(const TraversabilityMap& map, const std::vector<double>& distance_m,
+                           const FrontierParams& params, const FrontierCluster& cluster);
 
 // Per cell, 1 within clearance_m (rounded down to whole cells: 0.4 m on the 0.1 m grid is 4)
 // of an inclined-ramp cell that rises (TraversabilityMap::ramp_rises): where no goal stands

@@ -65,6 +65,10 @@ grep -q "rules: the run's own (report.json options) but as given: fitted ramp sl
 expect_exit 0 "traversability with a rule given" "$rescue" traversability "$work/explore/small_6x4" \
   --level-ramps-are-floor
 grep -q "level ramps are floor on" "$work/stdout" || fail "traversability rule: $(tail -1 "$work/stdout")"
+expect_exit 0 "traversability's frontiers" "$rescue" traversability "$work/explore/small_6x4" \
+  --frontiers --level-ramp-goals
+grep -q "^frontiers: [0-9]* of [0-9]* clusters in the region" "$work/stdout" ||
+  fail "traversability frontiers: $(tail -1 "$work/stdout")"
 
 expect_exit 2 "a missing segmentation weights file" "$rescue" mission --seg-model "$work/none.pt" --out "$work/out"
 grep -q "none.pt: no such weights file" "$work/stderr" || fail "weights error: $(cat "$work/stderr")"

@@ -313,6 +313,51 @@ TEST(Frontiers, NoGoalStandsWithinTheRampClearanceOfAnInclinedRamp) {
   EXPECT_LT(nearest_ramp_m(level.centre_of(clusters[0].goal_cell)), 0.45);
 }
 
+TEST(Frontiers, APlatformsTopLabelledRampHoldsGoalsOnlyWithLevelRampGoals) {
+  // A platform 0.4 m high (x < 3 m) the network labelled inclined ramp, level, unknown past its
+  // east edge; the robot on it (as on the large arena's corridor bridge, session 31). Every
+  // cell in view of the edge is a ramp cell: no goal, each refused as on an inclined ramp.
+  // With level_ramp_goals a goal stands on it, none within the ramp clearance of a ramp
+  // that rises (there is none).
+  const CellSpec spec = room_spec(60, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 30; ++x) {
+      kind[size_t(y) * 60 + size_t(x)] = CellKind::inclined_ramp;
+      z[size_t(y) * 60 + size_t(x)] = 0.4f;
+    }
+  }
+  TraversabilityParams rules;
+  rules.level_ramps_are_floor = false;
+  const TraversabilityMap map(spec, kind, z, rules);
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of({0.55, 1.55}))});
+  for (const bool level_ramp_goals : {false, true}) {
+    FrontierParams params;
+    params.level_ramp_goals = level_ramp_goals;
+    std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+    ASSERT_EQ(clusters.size(), 1u);
+    score_frontiers(map, dist, params, clusters);
+    const GoalRefusals why = explain_goals(map, dist, params, clusters[0]);
+    EXPECT_GT(why.tried, 0u);
+    EXPECT_EQ(why.tried, why.blocked + why.unreached + why.on_ramp + why.not_level + why.near_ramp +
+                             why.from_unseen + why.too_near + why.behind_obstacle +
+                             why.below_surface + why.usable);
+    if (!level_ramp_goals) {
+      EXPECT_EQ(clusters[0].goal_cell, SIZE_MAX);
+      EXPECT_EQ(why.usable, 0u);
+      EXPECT_GT(why.on_ramp, 0u);
+    } else {
+      ASSERT_NE(clusters[0].goal_cell, SIZE_MAX);
+      const Eigen::Vector2d goal = map.centre_of(map.cell_at(clusters[0].goal_cell));
+      EXPECT_GE(goal.x(), 3.0 - FrontierParams{}.view_max_m - 0.05);
+      EXPECT_LE(goal.x(), 3.0 - FrontierParams{}.view_min_m + 0.05);
+      EXPECT_GT(why.usable, 0u);
+      EXPECT_EQ(why.on_ramp, 0u);
+    }
+  }
+}
+
 TEST(Frontiers, SmallAndIgnoredAndHiddenFrontiersAreLeftOut) {
   const CellSpec spec = room_spec(60, 30);
   std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
@@ -624,6 +669,38 @@ TEST(Explorer, ItsReportSaysWhereTheTimeWent) {
   const double commanded_m = motion["forward"].get<double>() * controller.speed_mps +
                              motion["backward"].get<double>() * options.backoff_speed_mps;
   EXPECT_NEAR(commanded_m, track_m, 0.01) << report.dump(2);
+}
+
+TEST(Explorer, ArcsAndShortLooksTurnLessInPlaceAndSeeTheRoomAsWell) {
+  // Turning while it drives up to 45 degrees of heading error, ending the look at a goal
+  // within 20 degrees of the frontier (the camera sees 29 to either side) and holding 0.4 s:
+  // the room is seen as well, with less time turning in place and standing (measured: 28 s
+  // turning in place and 4 s still of 58 s, against 40 and 14 of 77).
+  const auto explore = [](const ExplorationOptions& options) {
+    FakeWorld world;
+    Explorer explorer(ControllerParams{}, options, [&](bool) { return world.map(); });
+    world.run(explorer, 900.0);
+    EXPECT_EQ(explorer.end_reason(), "explored") << explorer.report().dump(2);
+    EXPECT_GE(world.coverage(), 0.95) << explorer.report().dump(2);
+    return explorer.report();
+  };
+  ExplorationOptions quick;
+  quick.turn_in_place_above_deg = 45.0;
+  quick.look_faced_deg = 20.0;
+  quick.look_hold_s = 0.4;
+  const nlohmann::json shipped = explore(ExplorationOptions{}), arcs = explore(quick);
+  const auto seconds = [](const nlohmann::json& r, const char* part, const char* name) {
+    return r[part][name].get<double>();
+  };
+  EXPECT_LT(seconds(arcs, "time_by_motion_s", "turning_in_place"),
+            seconds(shipped, "time_by_motion_s", "turning_in_place"))
+      << arcs.dump(2);
+  // Each frontier looked at holds look_hold_s (to a tick).
+  const double dt = 1.0 / 30.0;
+  for (const auto& [r, hold_s] : {std::pair{&shipped, 1.0}, std::pair{&arcs, 0.4}}) {
+    const int looked = (*r)["frontiers_visited"].get<int>();
+    EXPECT_NEAR(seconds(*r, "time_by_state_s", "hold"), looked * hold_s, (looked + 1) * dt);
+  }
 }
 
 TEST(Explorer, AnEnclosedStartEndsWithThatReason) {

@@ -71,7 +71,9 @@ localization: {wall_match: false}
 exploration: {level_ramps_are_floor: false, look_at_start: false, frontier_path_power: 2,
               narrow_to_finish: true, fitted_ramp_slopes: false, goal_ramp_clearance_m: 0.3,
               goals_by_view: false, turn_cost_m: 0.4, ramp_cost: 1.25, unknown_gain: 0.3,
-              look_round: true, tour: true, frontier_gain_cap: 60}
+              look_round: true, tour: true, frontier_gain_cap: 60, look_faced_deg: 15,
+              look_hold_s: 0.5, turn_in_place_above_deg: 40,
+              level_ramp_goals: true}
 expect:
   - route_completed == true
 )"));
@@ -104,6 +106,10 @@ expect:
   EXPECT_TRUE(s.mission.exploration.look_round);
   EXPECT_TRUE(s.mission.exploration.frontiers.tour);
   EXPECT_EQ(s.mission.exploration.frontiers.gain_cap_cells, 60);
+  EXPECT_DOUBLE_EQ(s.mission.exploration.look_faced_deg, 15.0);
+  EXPECT_DOUBLE_EQ(s.mission.exploration.look_hold_s, 0.5);
+  EXPECT_DOUBLE_EQ(s.mission.exploration.turn_in_place_above_deg, 40.0);
+  EXPECT_TRUE(s.mission.exploration.frontiers.level_ramp_goals);
   EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.path_cost_power, 2.0);
   EXPECT_TRUE(s.mission.exploration.narrow_to_finish);
   EXPECT_FALSE(s.mission.exploration.second_looks);
@@ -134,6 +140,10 @@ TEST_F(ScenarioFiles, BadFilesAreRefusedWithTheLineAndField) {
        "exploration.frontier_path_power: expected a number from 1 to 4"},
       {"exploration: {ramp_cost: 0.5}\nexpect: [route_completed == true]\n",
        "exploration.ramp_cost: expected a number from 1 to 100"},
+      {"exploration: {look_faced_deg: 40}\nexpect: [route_completed == true]\n",
+       "exploration.look_faced_deg: expected degrees from 0.5 to 29"},
+      {"exploration: {turn_in_place_above_deg: -5}\nexpect: [route_completed == true]\n",
+       "exploration.turn_in_place_above_deg: expected degrees from 0 to 90"},
       {"exploration: {look_at_start: yes please}\nexpect: [route_completed == true]\n",
        "exploration.look_at_start:"},
       {"seed: 1\n", "missing required field 'expect'"},

@@ -120,7 +120,8 @@ struct HandScene {
   std::vector<std::uint8_t> classes;
 };
 
-HandScene hand_scene() {
+// Seen up to x = seen_to_x_m (m), unknown past it.
+HandScene hand_scene(double seen_to_x_m = std::numeric_limits<double>::infinity()) {
   const GridSpec spec =
       OccupancyGrid::spec_for_box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(6, 5, 1.0), 0.1, 0.0);
   HandScene s{OccupancyGrid(spec, OccupancyParams{}),
@@ -131,6 +132,7 @@ HandScene hand_scene() {
   for (int y = 0; y < spec.dims.y(); ++y) {
     for (int x = 0; x < spec.dims.x(); ++x) {
       const Eigen::Vector3d c = s.grid.centre_of({x, y, 0});
+      if (c.x() > seen_to_x_m) continue;
       double z = 0.0;
       SegClass cls = SegClass::floor;
       const bool band = c.y() > 0.9 && c.y() < 2.1;
@@ -970,6 +972,34 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
   EXPECT_EQ(at(4.45, 1.55), '3');
   // A report written before its `options` record: the defaults.
   EXPECT_EQ(rows.back().rfind("rules: the defaults but as given:", 0), 0u) << rows.back();
+  // --frontiers: after the rules, a line per cluster in the region with its goal or why it
+  // has none, then the count; the scene seen only up to x 4.8 m.
+  const std::filesystem::path part = dir / "part";
+  std::filesystem::create_directories(part);
+  const HandScene seen = hand_scene(4.8);
+  seen.grid.save(part / "metric_map.grid");
+  save_voxel_classes(part / "semantic_classes.bin", seen.classes);
+  std::filesystem::copy_file(dir / "topology.json", part / "topology.json");
+  std::filesystem::copy_file(dir / "report.json", part / "report.json");
+  TraversabilityCommandOptions frontiers = options;
+  frontiers.from = part;
+  frontiers.frontiers = true;
+  ::testing::internal::CaptureStdout();
+  ASSERT_EQ(run_traversability_command(frontiers), 0);
+  std::istringstream frontier_out(::testing::internal::GetCapturedStdout());
+  rows.clear();
+  for (std::string line; std::getline(frontier_out, line);) rows.push_back(line);
+  ASSERT_GE(rows.size(), 1u + 2u + 50u + 1u + 1u + 1u);
+  EXPECT_EQ(rows.back().rfind("frontiers: ", 0), 0u) << rows.back();
+  const size_t listed = rows.size() - (1u + 2u + 50u + 1u + 1u + 1u);
+  EXPECT_NE(rows.back().find(std::to_string(listed) + " of "), std::string::npos) << rows.back();
+  EXPECT_GT(listed, 0u) << rows.back();
+  for (size_t k = rows.size() - 1 - listed; k + 1 < rows.size(); ++k) {
+    EXPECT_EQ(rows[k].rfind("frontier: ", 0), 0u) << rows[k];
+    EXPECT_TRUE(rows[k].find(": goal (") != std::string::npos ||
+                rows[k].find(": no goal; of ") != std::string::npos)
+        << rows[k];
+  }
   // The run's own rules, from its report; a rule given on the command line wins.
   std::ofstream(dir / "report.json")
       << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
