@@ -348,10 +348,17 @@ bool Explorer::plan_path(const Eigen::Vector2d& p) {
 }
 
 bool Explorer::second_pass(const Pose2& pose, double t_s) {
-  // Once, at the end: the frontiers given up, from where the robot is now (a frontier no goal
-  // could clear then may be seen from a way opened since).
-  if (second_pass_ || (looked_.empty() && given_up_ == 0)) return false;
-  second_pass_ = true;
+  // At the end: the frontiers given up, from where the robot is now (a frontier no goal could
+  // clear then may be seen from a way opened since); again at each end after which the map
+  // knows pass_progress_m2 more ground than at the pass before (never with no progress).
+  if (looked_.empty() && given_up_ == 0) return false;
+  const double known_m2 = map_ ? map_->known_area_m2() : 0.0;
+  if (passes_ > 0 && (options_.pass_progress_m2 <= 0.0 ||
+                      known_m2 < known_at_pass_m2_ + options_.pass_progress_m2)) {
+    return false;
+  }
+  ++passes_;
+  known_at_pass_m2_ = known_m2;
   looked_.clear();
   std::fill(ignore_.begin(), ignore_.end(), 0);
   return choose_target(pose, t_s, false);
@@ -711,7 +718,8 @@ nlohmann::json Explorer::report() const {
            {{"on", options_.second_looks},
             {"leads_tried", leads_tried_.size()},
             {"looked_at", leads_looked_}}},
-          {"second_pass", second_pass_},
+          {"second_pass", passes_ > 0},
+          {"passes", passes_},
           {"tilt_reflexes", reflexes_},
           {"backoffs_held", backoffs_held_},
           {"hangs", hangs_total_},

@@ -67,6 +67,13 @@ struct ExplorationOptions {
   // With no frontier left that the robot's margins reach, a frontier the body's reach is
   // planned to as well (wherever the robot is), before the exploration ends explored.
   bool narrow_to_finish = false;
+  // With no frontier left, the given-up ones are tried once more from where the robot is (a
+  // second pass), and again at each such end after which the map knows this much more ground
+  // than at the pass before (m^2; 0: once). Once only (till session 31), the large arena's
+  // exploration ended `explored` at 0.40 of the floor with the frontiers past the corridor
+  // bridge given up before the pass and the west half explored after it (seed 3, --look-faced
+  // 20 --look-hold 0.4).
+  double pass_progress_m2 = 2.0;
   int max_failures = 8;  // targets given up in a row before exploration ends stuck
   // With no frontier left and less free floor than this reachable from where the robot
   // started, and never more from where it went, the start is enclosed (m^2).
@@ -284,8 +291,9 @@ class Explorer {
   bool spin_started_ = false;
   bool narrow_ = false;  // the current target planned with the body's margins
   int narrow_legs_ = 0;
-  bool tilted_ = false;  // pitched or rolled past the reflex's limits at the last update
-  bool second_pass_ = false;
+  bool tilted_ = false;            // pitched or rolled past the reflex's limits at the last update
+  int passes_ = 0;                 // second passes (second_pass)
+  double known_at_pass_m2_ = 0.0;  // the map's known ground at the last one
   // The motion watchdog: where the robot was when it last moved, and how long since.
   Pose2 still_pose_;
   double still_since_s_ = -1.0;

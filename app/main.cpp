@@ -204,6 +204,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   mission_cmd
+      ->add_option("--pass-progress", mission.exploration.pass_progress_m2,
+                   "Given-up frontiers are tried again at each end after which the map knows "
+                   "this much more ground than at the last such pass (m^2; 0: once; "
+                   "ExplorationOptions)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  mission_cmd
       ->add_option("--look-faced", mission.exploration.look_faced_deg,
                    "At a goal, facing the frontier within this ends the turn (deg; "
                    "ExplorationOptions)")

@@ -57,6 +57,7 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"explore", explore},
           {"explore-budget", o.exploration.budget_s},
           {"replan-every", o.exploration.replan_every_s},
+          {"pass-progress", o.exploration.pass_progress_m2},
           {"look-faced", o.exploration.look_faced_deg},
           {"look-hold", o.exploration.look_hold_s},
           {"turn-in-place-above", o.exploration.turn_in_place_above_deg},

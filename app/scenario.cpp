@@ -330,6 +330,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
                "expected degrees from 0 to 90");
     m.exploration.look_hold_s =
         exploration.non_negative_or("look_hold_s", m.exploration.look_hold_s);
+    m.exploration.pass_progress_m2 =
+        exploration.non_negative_or("pass_progress_m2", m.exploration.pass_progress_m2);
     if (exploration.has("frontier_path_power")) {
       f.path_cost_power = exploration.number_or("frontier_path_power", f.path_cost_power);
       if (!(f.path_cost_power >= 1.0 && f.path_cost_power <= 4.0)) {

@@ -743,4 +743,10 @@ bool TraversabilityMap::nearest_free(const Eigen::Vector2d& p_m, double max_dist
   return std::isfinite(best);
 }
 
+double TraversabilityMap::known_area_m2() const {
+  size_t known = 0;
+  for (size_t i = 0; i < kind_.size(); ++i) known += kind_[i] != CellKind::unknown && !unseen(i);
+  return double(known) * spec_.resolution_m * spec_.resolution_m;
+}
+
 }  // namespace rescue

@@ -169,6 +169,8 @@ class TraversabilityMap {
   }
   Eigen::Vector2d centre_of(size_t i) const { return centre_of(cell_at(i)); }
   CellKind kind(size_t i) const { return kind_[i]; }
+  // The ground the camera has seen: cells not unknown and not unseen (m^2).
+  double known_area_m2() const;
   // Some cell whose centre lies within radius_m of p (world x, y) is of a kind `wanted`
   // accepts.
   template <typename Wanted>

@@ -913,6 +913,60 @@ TEST(Explorer, ADriveThatFailsFarFromItsGoalDoesNotGiveTheFrontierUp) {
   EXPECT_EQ(unseen, 0) << on_the_way.dump(2);
 }
 
+TEST(Explorer, AFrontierGivenUpIsTriedAgainAfterEachPassThatSawMoreGround) {
+  // As above, the pocket is all there is left to see, and every failure gives it up; the robot
+  // tilts on the way there at its first two tries. The second pass tries it a second time;
+  // while it does, the map learns 1.5 m^2 of ground more (a block of wall's inside, no
+  // frontier), so at the next end a third pass tries again and sees the pocket. With one pass
+  // only (pass_progress_m2 0: till session 31) the pocket stays unseen.
+  const auto explore = [](double pass_progress_m2) {
+    FakeWorld world = known_but_the_pocket();
+    const auto in_block = [](int x, int y) { return x >= 1 && x <= 16 && y >= 25 && y <= 38; };
+    const auto inside = [](int x, int y) { return x >= 2 && x <= 15 && y >= 26 && y <= 37; };
+    for (int y = 0; y < 40; ++y) {
+      for (int x = 0; x < 60; ++x) {
+        const size_t i = size_t(y) * 60 + size_t(x);
+        if (in_block(x, y)) world.truth[i] = CellKind::obstacle;
+        if (in_block(x, y)) world.known[i] = inside(x, y) ? CellKind::unknown : CellKind::obstacle;
+      }
+    }
+    int tilts = 0;
+    bool armed = true;
+    world.pitch_at = [&](const Pose2& p) {
+      armed = armed || p.x_m < 1.1;
+      if (!armed || tilts == 2 || p.x_m < 1.2) return 0.0;
+      ++tilts, armed = false;
+      return deg_to_rad(26.0);
+    };
+    ExplorationOptions options;
+    options.attempt_radius_m = std::numeric_limits<double>::infinity();
+    options.pass_progress_m2 = pass_progress_m2;
+    const Explorer* explorer = nullptr;
+    bool revealed = false;
+    Explorer e(ControllerParams{}, options, [&](bool) {
+      if (!revealed && explorer && explorer->report()["passes"].get<int>() >= 1) {
+        revealed = true;
+        for (int y = 0; y < 40; ++y)
+          for (int x = 0; x < 60; ++x)
+            if (inside(x, y)) world.known[size_t(y) * 60 + size_t(x)] = CellKind::obstacle;
+      }
+      return world.map();
+    });
+    explorer = &e;
+    world.run(e, 900.0);
+    EXPECT_EQ(e.end_reason(), "explored") << e.report().dump(2);
+    EXPECT_TRUE(revealed);
+    EXPECT_EQ(tilts, 2);
+    return std::make_pair(e.report(), unseen_in_pocket(world));
+  };
+  const auto [once, once_unseen] = explore(0.0);
+  EXPECT_EQ(once["passes"], 1);
+  EXPECT_GT(once_unseen, 12) << once.dump(2);  // of the pocket's 24 cells
+  const auto [again, unseen] = explore(1.0);
+  EXPECT_EQ(again["passes"], 2) << again.dump(2);
+  EXPECT_EQ(unseen, 0) << again.dump(2);
+}
+
 TEST(Explorer, ATiltHeldForManyTicksIsOneReflex) {
   FakeWorld world;
   Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return world.map(); });
