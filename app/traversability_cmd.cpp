@@ -154,6 +154,16 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
   // the explorer plans from.
   Eigen::Vector2d nearest = from;
   if (map.nearest_free(from, 0.5, nearest)) from = nearest;
+  const CellSpec& map_spec = map.spec();
+  if (!map.contains(map.cell_of(from))) {
+    const Eigen::Vector2d lo = map_spec.origin_m;
+    const Eigen::Vector2d hi = lo + map_spec.resolution_m * map_spec.dims.cast<double>();
+    std::fprintf(stderr,
+                 "rescue traversability: --at %.2f %.2f: expected a point inside the map (x %.2f "
+                 "to %.2f, y %.2f to %.2f)\n",
+                 from.x(), from.y(), lo.x(), hi.x(), lo.y(), hi.y());
+    return 2;
+  }
   const std::vector<std::uint8_t> reach = map.reachable_from(from);
   const CellSpec& spec = map.spec();
   const Eigen::Vector2d lo = spec.origin_m;

@@ -69,6 +69,10 @@ expect_exit 0 "traversability's frontiers" "$rescue" traversability "$work/explo
   --frontiers --level-ramp-goals
 grep -q "^frontiers: [0-9]* of [0-9]* clusters in the region" "$work/stdout" ||
   fail "traversability frontiers: $(tail -1 "$work/stdout")"
+expect_exit 2 "traversability from a point off the map" "$rescue" traversability \
+  "$work/explore/small_6x4" --at 40 40
+grep -q "\-\-at 40.00 40.00: expected a point inside the map" "$work/stderr" ||
+  fail "traversability --at error: $(cat "$work/stderr")"
 
 expect_exit 2 "a missing segmentation weights file" "$rescue" mission --seg-model "$work/none.pt" --out "$work/out"
 grep -q "none.pt: no such weights file" "$work/stderr" || fail "weights error: $(cat "$work/stderr")"

@@ -317,8 +317,7 @@ TEST(Frontiers, APlatformsTopLabelledRampHoldsGoalsOnlyWithLevelRampGoals) {
   // A platform 0.4 m high (x < 3 m) the network labelled inclined ramp, level, unknown past its
   // east edge; the robot on it (as on the large arena's corridor bridge, session 31). Every
   // cell in view of the edge is a ramp cell: no goal, each refused as on an inclined ramp.
-  // With level_ramp_goals a goal stands on it, none within the ramp clearance of a ramp
-  // that rises (there is none).
+  // With level_ramp_goals a goal stands on it, 0.9-1.6 m from the edge.
   const CellSpec spec = room_spec(60, 30);
   std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
   std::vector<float> z(spec.cell_count(), 0.0f);
