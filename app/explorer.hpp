@@ -31,7 +31,10 @@ struct ExplorationOptions {
   double spin_deg = 360.0;      // the look round at the start
   // At a goal the robot turns to face its frontier cell until within look_faced_deg of it
   // (the camera sees 29 deg to either side), then stands look_hold_s (the metric map takes a
-  // frame at 10 Hz, the detector at 5 Hz).
+  // frame at 10 Hz, the detector at 5 Hz). 20 deg and 0.4 s in the large arena (seeds 1-4 at
+  // 1800 s, session 31): 150 s more driven forward in seed 1, but 0.847, 0.903, 0.404 and
+  // 0.410 of the floor against 0.868, 0.849, 0.826 and 0.870 (3 and 4 never crossed the
+  // corridor bridge).
   double look_faced_deg = 10.0;
   double look_hold_s = 1.0;
   // The camera sees nothing nearer than 0.8 m: the ground within this of the start, which the
@@ -40,7 +43,8 @@ struct ExplorationOptions {
   double lookahead_m = 2.0;  // a straight leg follows the path at most this far
   // Off inclined ramps, the robot drives on while turning up to this heading error and turns
   // in place above it (0: the controller's turn_in_place_above_deg, as on ramps; a skid-steer
-  // robot turning on a slope slides down it).
+  // robot turning on a slope slides down it). 45 deg in the large arena (session 31, seeds
+  // 1-4 at 1800 s): 0.799, 0.865, 0.405 and 0.408 of the floor.
   double turn_in_place_above_deg = 0.0;
   double ramp_speed_mps = 0.12;
   double slack_s = 15.0;  // a leg not done in slack_s plus twice its length at speed is stuck

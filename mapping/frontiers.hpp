@@ -50,6 +50,8 @@ struct FrontierParams {
   // the cells that do. Off: no goal on any inclined-ramp cell; the large arena's corridor
   // bridge, its platform labelled ramp, then has no goal in sight of the unknown past its top
   // (`rescue traversability --frontiers`: every goal refused as on a ramp, session 31).
+  // Measured there (seeds 1-4 at 1800 s): 0.846, 0.888, 0.794 and 0.815 of the floor against
+  // 0.868, 0.849, 0.826 and 0.870; the small and generated arenas as they were.
   bool level_ramp_goals = false;
   // The camera, as the goals are chosen: ahead of the robot's centre, its height above the
   // ground the robot stands on (the P3-AT's mount: 0.15 m ahead, 0.2 m above the chassis'
