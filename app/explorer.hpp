@@ -73,10 +73,10 @@ struct ExplorationOptions {
   bool narrow_to_finish = false;
   // With no frontier left, the given-up ones are tried once more from where the robot is (a
   // second pass), and again at each such end after which the map knows this much more ground
-  // than at the pass before (m^2; 0: once). Once only (till session 31), the large arena's
-  // exploration ended `explored` at 0.40 of the floor with the frontiers past the corridor
-  // bridge given up before the pass and the west half explored after it (seed 3, --look-faced
-  // 20 --look-hold 0.4).
+  // than at the pass before (m^2; 0: once, as till session 31): a frontier given up before
+  // the one pass stays given up however much the robot sees after it. It never repeats
+  // without progress. (The large arena's explorations that end `explored` at 0.40 with the
+  // corridor bridge uncrossed, session 31, are not this: their bridge frontiers have no goal.)
   double pass_progress_m2 = 2.0;
   int max_failures = 8;  // targets given up in a row before exploration ends stuck
   // With no frontier left and less free floor than this reachable from where the robot
