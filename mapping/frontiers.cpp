@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 namespace rescue {
@@ -474,6 +475,17 @@ std::vector<size_t> frontier_tour(const TraversabilityMap& map,
   return order;
 }
 
+// explain_goals' count for each Refusal, in the enum's order (none: counted by sight).
+constexpr size_t GoalRefusals::*kRefusalCount[] = {nullptr,
+                                                   &GoalRefusals::blocked,
+                                                   &GoalRefusals::unreached,
+                                                   &GoalRefusals::on_ramp,
+                                                   &GoalRefusals::not_level,
+                                                   &GoalRefusals::near_ramp,
+                                                   &GoalRefusals::from_unseen,
+                                                   &GoalRefusals::too_near};
+static_assert(std::size(kRefusalCount) == static_cast<size_t>(Refusal::too_near) + 1);
+
 GoalRefusals explain_goals(const TraversabilityMap& map, const std::vector<double>& distance_m,
                            const FrontierParams& params, const FrontierCluster& cluster) {
   const std::vector<Eigen::Vector2i> ring = view_ring(map.spec(), params);
@@ -486,35 +498,13 @@ GoalRefusals explain_goals(const TraversabilityMap& map, const std::vector<doubl
       const size_t gi = map.index(g);
       ++out.tried;
       const double ring_m = d.cast<double>().norm() * map.spec().resolution_m;
-      switch (goal_refusal(map, distance_m, near_ramp, params, f, gi, ring_m)) {
-        case Refusal::blocked:
-          ++out.blocked;
-          break;
-        case Refusal::unreached:
-          ++out.unreached;
-          break;
-        case Refusal::on_ramp:
-          ++out.on_ramp;
-          break;
-        case Refusal::not_level:
-          ++out.not_level;
-          break;
-        case Refusal::near_ramp:
-          ++out.near_ramp;
-          break;
-        case Refusal::from_unseen:
-          ++out.from_unseen;
-          break;
-        case Refusal::too_near:
-          ++out.too_near;
-          break;
-        case Refusal::none:
-          if (in_sight(map, gi, f, params, params.goals_by_view)) {
-            ++out.usable;
-          } else {
-            ++(in_sight(map, gi, f, params, false) ? out.below_surface : out.behind_obstacle);
-          }
-          break;
+      const Refusal why = goal_refusal(map, distance_m, near_ramp, params, f, gi, ring_m);
+      if (why != Refusal::none) {
+        ++(out.*kRefusalCount[static_cast<size_t>(why)]);
+      } else if (in_sight(map, gi, f, params, params.goals_by_view)) {
+        ++out.usable;
+      } else {
+        ++(in_sight(map, gi, f, params, false) ? out.below_surface : out.behind_obstacle);
       }
     }
   }

@@ -24,12 +24,14 @@ CellSpec room_spec(int nx, int ny) {
   return spec;
 }
 
-// The rooms here are level, their ramps too (labels, not heights): the level-ramp rule, which
-// would take them for floor, is off.
-TraversabilityMap map_of(const CellSpec& spec, const std::vector<CellKind>& kind) {
+// The rooms here are level, their ramps too (labels, not heights) unless given heights z
+// (m per cell): the level-ramp rule, which would take level ramps for floor, is off.
+TraversabilityMap map_of(const CellSpec& spec, const std::vector<CellKind>& kind,
+                         std::vector<float> z = {}) {
   TraversabilityParams params;
   params.level_ramps_are_floor = false;
-  return TraversabilityMap(spec, kind, std::vector<float>(spec.cell_count(), 0.0f), params);
+  if (z.empty()) z.assign(spec.cell_count(), 0.0f);
+  return TraversabilityMap(spec, kind, z, params);
 }
 
 TEST(Frontiers, TheEdgeOfTheSeenFloorIsOneClusterWithAGoalInView) {
@@ -277,9 +279,7 @@ TEST(Frontiers, NoGoalStandsWithinTheRampClearanceOfAnInclinedRamp) {
       if (ramp) z[size_t(y) * 60 + size_t(x)] = 0.02f + 0.03f * float(x - 12);
     }
   }
-  TraversabilityParams rules;
-  rules.level_ramps_are_floor = false;
-  const TraversabilityMap map(spec, kind, z, rules);
+  const TraversabilityMap map = map_of(spec, kind, z);
   const std::vector<double> dist = map.distances_from({map.index(map.cell_of({0.55, 1.45}))});
   const auto nearest_ramp_m = [&](const Eigen::Vector2d& p) {
     double nearest = std::numeric_limits<double>::infinity();
@@ -327,9 +327,7 @@ TEST(Frontiers, APlatformsTopLabelledRampHoldsGoalsOnlyWithLevelRampGoals) {
       z[size_t(y) * 60 + size_t(x)] = 0.4f;
     }
   }
-  TraversabilityParams rules;
-  rules.level_ramps_are_floor = false;
-  const TraversabilityMap map(spec, kind, z, rules);
+  const TraversabilityMap map = map_of(spec, kind, z);
   const std::vector<double> dist = map.distances_from({map.index(map.cell_of({0.55, 1.55}))});
   for (const bool level_ramp_goals : {false, true}) {
     FrontierParams params;
@@ -403,9 +401,7 @@ TEST(Frontiers, FloorBesideAPlatformIsNotLookedAtFromItsTop) {
       if (x < 30) z[i] = 0.34f;
     }
   }
-  TraversabilityParams rules;
-  rules.level_ramps_are_floor = false;
-  const TraversabilityMap map(spec, kind, z, rules);
+  const TraversabilityMap map = map_of(spec, kind, z);
   const std::vector<double> dist = map.distances_from({map.index(map.cell_of({0.55, 1.55}))});
   for (const bool by_view : {true, false}) {
     FrontierParams params;
