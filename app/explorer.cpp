@@ -449,6 +449,20 @@ Twist Explorer::drive_to(const Pose2& pose, const Eigen::Vector2d& target) const
   return twist;
 }
 
+bool Explorer::on_slope(const Pose2& pose) const {
+  if (!map_) return false;
+  const Eigen::Vector2d ahead(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad)),
+      side(-ahead.y(), ahead.x());
+  for (double along = -0.25; along <= 0.25 + 1e-9; along += 0.1) {
+    for (double across = -0.25; across <= 0.25 + 1e-9; across += 0.1) {
+      const Eigen::Vector2i c =
+          map_->cell_of(Eigen::Vector2d(pose.x_m, pose.y_m) + along * ahead + across * side);
+      if (map_->contains(c) && map_->ramp_rises(map_->index(c))) return true;
+    }
+  }
+  return false;
+}
+
 bool Explorer::clear_behind(const Pose2& pose) const {
   if (!map_) return true;
   // The strip the back-off sweeps: from the chassis' rear (0.25 m) to its travel past it, as
@@ -597,8 +611,8 @@ Twist Explorer::command(const Pose2& pose, double t_s, double pitch_rad, double 
         // tilt reflex and the robot off the ramp's side in 2 of 12 explorations). It drives on
         // down the path, and takes the next target at the next refresh off the slope.
         const Eigen::Vector2i here = map_->cell_of(p);
-        const bool on_slope = map_->contains(here) && map_->ramp_rises(map_->index(here));
-        if (!on_slope && (lead_target_ ? !lead_still_open() : !target_still_open())) {
+        const bool sloped = map_->contains(here) && map_->ramp_rises(map_->index(here));
+        if (!sloped && (lead_target_ ? !lead_still_open() : !target_still_open())) {
           // Seen on the way: on to the next one.
           if (targets_.size() && targets_.back().outcome == "running")
             targets_.back().outcome = lead_target_ ? "lead_confirmed" : "frontier_gone";
@@ -649,7 +663,22 @@ Twist Explorer::command(const Pose2& pose, double t_s, double pitch_rad, double 
           count_attempt();
         }
         state_ = State::plan;
+        if (options_.frontiers.uphill_goals && on_slope(pose)) {
+          state_ = State::descend;
+          descend_from_m_ = p;
+          ++descents_;
+        }
       }
+      break;
+    case State::descend:
+      // Straight back down, as it came up, until the chassis is off the slope (or the way
+      // behind is blocked, or descend_max_m is backed).
+      if (!on_slope(pose) || !clear_behind(pose) ||
+          (p - descend_from_m_).norm() >= options_.descend_max_m) {
+        state_ = State::plan;
+        break;
+      }
+      twist.v_mps = -options_.backoff_speed_mps;
       break;
     case State::backoff:
       if (t_s >= until_s_) {
@@ -721,6 +750,7 @@ nlohmann::json Explorer::report() const {
           {"second_pass", passes_ > 0},
           {"passes", passes_},
           {"tilt_reflexes", reflexes_},
+          {"descents", descents_},
           {"backoffs_held", backoffs_held_},
           {"hangs", hangs_total_},
           {"time_by_state_s",
@@ -729,7 +759,8 @@ nlohmann::json Explorer::report() const {
             {"drive", state_s_[static_cast<size_t>(State::drive)]},
             {"look", state_s_[static_cast<size_t>(State::look)]},
             {"hold", state_s_[static_cast<size_t>(State::hold)]},
-            {"backoff", state_s_[static_cast<size_t>(State::backoff)]}}},
+            {"backoff", state_s_[static_cast<size_t>(State::backoff)]},
+            {"descend", state_s_[static_cast<size_t>(State::descend)]}}},
           {"time_by_motion_s",
            {{"forward", motion_s_[0]},
             {"backward", motion_s_[1]},

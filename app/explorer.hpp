@@ -50,6 +50,12 @@ struct ExplorationOptions {
   double slack_s = 15.0;  // a leg not done in slack_s plus twice its length at speed is stuck
   double backoff_s = 2.0;
   double backoff_speed_mps = 0.1;
+  // With FrontierParams::uphill_goals, a look that ends on a rising ramp backs straight down
+  // it at backoff_speed_mps until the chassis is off the slope, at most this far (m), before
+  // the next target is chosen: that target may lie behind, and a skid-steer robot turning on
+  // a slope slides down it (large seed 3, session 32: the next goal 11 m back, a turn on the
+  // corridor bridge's ramp and a 12 deg roll reflex 1.5 s later).
+  double descend_max_m = 2.0;
   int max_attempts = 1;  // a frontier looked at this often and still open is given up
   // A frontier whose path the rebuilt map closed on the way this often is given up: the
   // margins at a doorway's walls flicker with the noise of their ends, and one map that closed
@@ -191,9 +197,12 @@ class Explorer {
   const TraversabilityMap* map() const { return map_ ? &*map_ : nullptr; }
   const std::vector<FrontierCluster>& frontiers() const { return clusters_; }
   const Eigen::Vector2d& last_position_m() const { return last_position_m_; }
+  // True when a rising inclined-ramp cell lies under the chassis at `pose` (its 0.5 x 0.5 m
+  // footprint, sampled every 0.1 m).
+  bool on_slope(const Pose2& pose) const;
 
  private:
-  enum class State { spin, plan, drive, look, hold, backoff, done };
+  enum class State { spin, plan, drive, look, hold, backoff, descend, done };
   // update() without the time accounting.
   Twist command(const Pose2& pose, double t_s, double pitch_rad, double roll_rad);
   void finish(const std::string& reason);
@@ -272,7 +281,9 @@ class Explorer {
   };
   std::vector<Reflex> reflex_log_;  // the first kMaxTargets, for the report
   Eigen::Vector2d last_position_m_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d descend_from_m_ = Eigen::Vector2d::Zero();  // where the descent began
   int reflexes_ = 0;
+  int descents_ = 0;       // looks on a slope ended backing down it (FrontierParams::uphill_goals)
   int backoffs_held_ = 0;  // back-offs held still: a wall the map holds behind
   State state_ = State::spin;
   std::string end_reason_;
@@ -281,7 +292,7 @@ class Explorer {
   double last_tick_s_ = -1.0;
   State last_state_ = State::spin;
   Twist last_twist_;
-  std::array<double, 7> state_s_{};
+  std::array<double, 8> state_s_{};
   std::array<double, 4> motion_s_{};
   // The current target.
   size_t goal_cell_ = SIZE_MAX;

@@ -231,6 +231,10 @@ int main(int argc, char** argv) {
                         mission.exploration.frontiers.level_ramp_goals,
                         "Goals on inclined-ramp cells that do not rise (a platform's top "
                         "labelled ramp; FrontierParams)");
+  mission_cmd->add_flag("--uphill-goals,!--no-uphill-goals",
+                        mission.exploration.frontiers.uphill_goals,
+                        "Goals on or beside a rising ramp that face straight up its slope "
+                        "(FrontierParams)");
   mission_cmd->add_flag("--tour,!--no-tour", mission.exploration.frontiers.tour,
                         "Take the frontiers in the order of the cheapest tour through them, "
                         "not the best scored first (FrontierParams)");
@@ -582,6 +586,11 @@ int main(int argc, char** argv) {
       trav_cmd->add_flag("--level-ramp-goals,!--no-level-ramp-goals", trav_level_goals,
                          "With --frontiers: goals on ramp cells that do not rise (default: as "
                          "the run had it; FrontierParams)");
+  bool trav_uphill_goals = false;
+  CLI::Option* trav_uphill_goals_flag =
+      trav_cmd->add_flag("--uphill-goals,!--no-uphill-goals", trav_uphill_goals,
+                         "With --frontiers: goals on or beside a rising ramp facing up it "
+                         "(default: as the run had it; FrontierParams)");
   bool trav_no_victims = false;
   trav_cmd->add_flag("--no-victims", trav_no_victims,
                      "Leave the found victims out (the explorer marks them as obstacles)");
@@ -708,6 +717,7 @@ int main(int argc, char** argv) {
       trav_options.level_ramps_given = trav_level->count() > 0;
       trav_options.robot_radius_given = trav_radius->count() > 0;
       if (trav_level_goals_flag->count() > 0) trav_options.level_ramp_goals = trav_level_goals;
+      if (trav_uphill_goals_flag->count() > 0) trav_options.uphill_goals = trav_uphill_goals;
       return run_traversability_command(trav_options);
     }
     if (*topo_cmd) {

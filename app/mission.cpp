@@ -76,6 +76,7 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"frontier-path-power", o.exploration.frontiers.path_cost_power},
           {"goal-ramp-clearance", o.exploration.frontiers.goal_ramp_clearance_m},
           {"level-ramp-goals", o.exploration.frontiers.level_ramp_goals},
+          {"uphill-goals", o.exploration.frontiers.uphill_goals},
           {"second-looks", o.exploration.second_looks},
           {"locate-support", o.victims.locate.follow_support},
           {"plane-floor", o.plane_floor},

@@ -306,6 +306,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     f.unknown_gain = exploration.non_negative_or("unknown_gain", f.unknown_gain);
     f.tour = exploration.boolean_or("tour", f.tour);
     f.level_ramp_goals = exploration.boolean_or("level_ramp_goals", f.level_ramp_goals);
+    f.uphill_goals = exploration.boolean_or("uphill_goals", f.uphill_goals);
     f.gain_cap_cells = exploration.positive_integer_or("frontier_gain_cap", f.gain_cap_cells);
     m.exploration.narrow_to_finish =
         exploration.boolean_or("narrow_to_finish", m.exploration.narrow_to_finish);

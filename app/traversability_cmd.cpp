@@ -119,6 +119,7 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
         f.assumed_is_frontier = field("look-at-start", true).get<bool>();
       if (o.contains("level-ramp-goals"))
         f.level_ramp_goals = field("level-ramp-goals", true).get<bool>();
+      if (o.contains("uphill-goals")) f.uphill_goals = field("uphill-goals", true).get<bool>();
       if (o.contains("goal-ramp-clearance"))
         f.goal_ramp_clearance_m = field("goal-ramp-clearance", false).get<double>();
       rules = "the run's own (report.json options)";
@@ -240,6 +241,7 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
       params.level_ramps_are_floor ? "on" : "off", params.robot_radius_m,
       exploration.path_clearance_m, exploration.ramp_cost_factor);
   if (options.level_ramp_goals) exploration.frontiers.level_ramp_goals = *options.level_ramp_goals;
+  if (options.uphill_goals) exploration.frontiers.uphill_goals = *options.uphill_goals;
   if (options.frontiers) print_frontiers(map, from, c0, c1, exploration.frontiers);
   return 0;
 }

@@ -38,6 +38,7 @@ struct TraversabilityCommandOptions {
   // the run's own (goals-by-view, goal-ramp-clearance, look-at-start).
   bool frontiers = false;
   std::optional<bool> level_ramp_goals;  // FrontierParams::level_ramp_goals; empty: the run's
+  std::optional<bool> uphill_goals;      // FrontierParams::uphill_goals; empty: the run's
   double track_radius_m = 0.25;          // TopologyOptions::track_radius_m
 };
 

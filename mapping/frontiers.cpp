@@ -112,17 +112,44 @@ enum class Refusal {
   from_unseen,
   too_near
 };
+// A goal faces up a ramp when the frontier cell lies within kUpAngleDeg of its cell's fitted
+// slope (TraversabilityMap::slope_of; the voxel layers' steps leave the surface's own
+// heights too coarse to tell 8 deg from 18, and a goal looking 18 deg across the corridor
+// bridge's ramp tilted the robot 12 deg as it turned there, session 32), and the ramp goes on
+// kUpSideM to either side of it (the chassis' half width, 0.25 m, the goal tolerance, 0.15 m,
+// and half a cell of the labels' spread past the ramp's edge): not beside the ramp's side,
+// where the ground beside it is a drop.
+constexpr double kUpAngleDeg = 10.0, kUpSideM = 0.45;
+
+// True when a goal on rising ramp cell gi, facing cell f, looks straight up its slope
+// (FrontierParams::uphill_goals).
+bool faces_up_slope(const TraversabilityMap& map, size_t gi, size_t f) {
+  if (!map.ramp_rises(gi)) return false;
+  const Eigen::Vector2d g_m = map.centre_of(map.cell_at(gi));
+  const Eigen::Vector2d to = map.centre_of(map.cell_at(f)) - g_m, slope = map.slope_of(gi);
+  if (to.norm() < 1e-9 || slope.norm() < 1e-9) return false;
+  if (to.dot(slope) < std::cos(kUpAngleDeg * M_PI / 180.0) * to.norm() * slope.norm()) return false;
+  const Eigen::Vector2d side = Eigen::Vector2d(-to.y(), to.x()).normalized() * kUpSideM;
+  for (const Eigen::Vector2d& at : {Eigen::Vector2d(g_m + side), Eigen::Vector2d(g_m - side)}) {
+    const Eigen::Vector2i c = map.cell_of(at);
+    if (!map.contains(c) || map.kind(map.index(c)) != CellKind::inclined_ramp) return false;
+  }
+  return true;
+}
+
 Refusal goal_refusal(const TraversabilityMap& map, const std::vector<double>& distance_m,
                      const std::vector<std::uint8_t>& near_ramp, const FrontierParams& params,
                      size_t f, size_t gi, double ring_m) {
   if (!map.free(gi)) return Refusal::blocked;
   if (!std::isfinite(distance_m[gi])) return Refusal::unreached;
   // Not on or beside an inclined ramp: the robot turns in place at its goal, and on a slope
-  // it slides (goal_ramp_clearance_m).
-  if (map.kind(gi) == CellKind::inclined_ramp && (!params.level_ramp_goals || map.ramp_rises(gi)))
-    return Refusal::on_ramp;
-  if (!map.level_round(gi)) return Refusal::not_level;
-  if (near_ramp[gi]) return Refusal::near_ramp;
+  // it slides (goal_ramp_clearance_m); with uphill_goals, unless it faces straight up it.
+  if (!(params.uphill_goals && faces_up_slope(map, gi, f))) {
+    if (map.kind(gi) == CellKind::inclined_ramp && (!params.level_ramp_goals || map.ramp_rises(gi)))
+      return Refusal::on_ramp;
+    if (!map.level_round(gi)) return Refusal::not_level;
+    if (near_ramp[gi]) return Refusal::near_ramp;
+  }
   // Unseen ground is looked at from seen ground: from within it the camera looks out, and
   // the cells nearer than its blind range stay unseen.
   if (params.assumed_is_frontier && map.assumed(f) && map.unseen(gi)) return Refusal::from_unseen;

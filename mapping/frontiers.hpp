@@ -53,6 +53,13 @@ struct FrontierParams {
   // Measured there (seeds 1-4 at 1800 s): 0.846, 0.888, 0.794 and 0.815 of the floor against
   // 0.868, 0.849, 0.826 and 0.870; the small and generated arenas as they were.
   bool level_ramp_goals = false;
+  // Goals on or beside a rising ramp when the frontier cell they face lies straight up its
+  // slope (faces_up_slope: the surface 0.3 m ahead 8 cm above the one 0.3 m behind, level
+  // across): the robot climbs to such a goal facing its look, and the look's turn is small.
+  // Off: the top of a ramp has no goal below it. The large arena's corridor bridge (its
+  // platform 2.4 m up a ramp, the strips beside it margin-blocked) then keeps the east half
+  // unseen: large seed 3 ended `explored` with 0.40 of the floor (session 31).
+  bool uphill_goals = false;
   // The camera, as the goals are chosen: ahead of the robot's centre, its height above the
   // ground the robot stands on (the P3-AT's mount: 0.15 m ahead, 0.2 m above the chassis'
   // centre, which is 0.175 m up), and how much farther

@@ -246,6 +246,12 @@ class TraversabilityMap {
   bool nearest_free(const Eigen::Vector2d& p_m, double max_distance_m,
                     Eigen::Vector2d& out_m) const;
 
+  // The rise of the surface over 3 cells either way of cell i, in x and in y (m): the
+  // difference of the walkable cells there (a component 0 where one is not walkable), or with
+  // fitted_ramp_slopes from the plane fitted to the cells of its kind round it (zero where too
+  // few are).
+  Eigen::Vector2d slope_of(size_t i) const;
+
  private:
   bool step_ok(size_t a, size_t b) const;
   // The ground at offset_m (world, from cell i's centre) and its opposite is no obstacle and,
@@ -258,11 +264,6 @@ class TraversabilityMap {
   // platform's edge labelled ramp past a ramp's top: its slope's direction is the noise of
   // the layers' ragged edges) are level ground: any move.
   bool along_slope(size_t i, const Eigen::Vector2d& move) const;
-  // The rise of the surface over 3 cells either way of cell i, in x and in y (m): the
-  // difference of the walkable cells there (a component 0 where one is not walkable), or with
-  // fitted_ramp_slopes from the plane fitted to the cells of its kind round it (zero where too
-  // few are).
-  Eigen::Vector2d slope_of(size_t i) const;
   // Dijkstra from the sources over the moves of for_each_move into dist and previous, until
   // stop(cell) says so for a cell taken from the queue; returns that cell, or SIZE_MAX.
   template <typename Stop>

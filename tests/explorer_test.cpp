@@ -355,6 +355,59 @@ TEST(Frontiers, APlatformsTopLabelledRampHoldsGoalsOnlyWithLevelRampGoals) {
   }
 }
 
+TEST(Frontiers, ARampsTopHasAGoalUpItsSlopeOnlyWithUphillGoals) {
+  // Floor for x < 1.5 m, a ramp rising 3 cm a cell eastwards to a 0.36 m platform at x 2.7,
+  // unknown past x 3 m (the large arena's corridor bridge, session 31). Every cell from which
+  // the camera would see the platform's edge lies on the ramp or within the ramp clearance of
+  // it: no goal. With uphill_goals a goal stands on the ramp facing up it.
+  const CellSpec spec = room_spec(60, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 30; ++x) {
+      const size_t i = size_t(y) * 60 + size_t(x);
+      kind[i] = x >= 15 && x < 27 ? CellKind::inclined_ramp : CellKind::floor;
+      z[i] = 0.03f * float(std::clamp(x - 14, 0, 12));
+    }
+  }
+  const TraversabilityMap map = map_of(spec, kind, z);
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of({0.55, 1.55}))});
+  for (const bool uphill_goals : {false, true}) {
+    FrontierParams params;
+    params.uphill_goals = uphill_goals;
+    std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+    ASSERT_EQ(clusters.size(), 1u);
+    score_frontiers(map, dist, params, clusters);
+    const GoalRefusals why = explain_goals(map, dist, params, clusters[0]);
+    if (!uphill_goals) {
+      EXPECT_EQ(clusters[0].goal_cell, SIZE_MAX);
+      EXPECT_EQ(why.usable, 0u);
+      EXPECT_GT(why.on_ramp, 0u);
+      EXPECT_GT(why.near_ramp, 0u);
+      continue;
+    }
+    ASSERT_NE(clusters[0].goal_cell, SIZE_MAX);
+    EXPECT_GT(why.usable, 0u);
+    const Eigen::Vector2d goal = map.centre_of(map.cell_at(clusters[0].goal_cell));
+    EXPECT_EQ(map.kind_at(goal), CellKind::inclined_ramp);
+    // It faces up the slope (east) to within the rule's 8 deg (and the cells' 0.1 m steps).
+    const Eigen::Vector2d to = clusters[0].look_at_m - goal;
+    EXPECT_LT(std::abs(std::atan2(to.y(), to.x())), 10.0 * M_PI / 180.0);
+  }
+  // Facing down a slope is no goal: the same map mirrored (the ramp falls towards the unknown,
+  // the robot on a platform west of it) has none with uphill_goals either.
+  std::vector<float> down(z.size());
+  for (size_t i = 0; i < z.size(); ++i) down[i] = 0.36f - z[i];
+  const TraversabilityMap falling = map_of(spec, kind, down);
+  FrontierParams params;
+  params.uphill_goals = true;
+  std::vector<FrontierCluster> clusters = find_frontiers(falling, params);
+  ASSERT_EQ(clusters.size(), 1u);
+  score_frontiers(falling, falling.distances_from({falling.index(falling.cell_of({0.55, 1.55}))}),
+                  params, clusters);
+  EXPECT_EQ(clusters[0].goal_cell, SIZE_MAX);
+}
+
 TEST(Frontiers, SmallAndIgnoredAndHiddenFrontiersAreLeftOut) {
   const CellSpec spec = room_spec(60, 30);
   std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
@@ -695,6 +748,66 @@ TEST(Explorer, ArcsAndShortLooksTurnLessInPlaceAndSeeTheRoomAsWell) {
   for (const auto& [r, hold_s] : {std::pair{&shipped, 1.0}, std::pair{&arcs, 0.4}}) {
     const int looked = (*r)["frontiers_visited"].get<int>();
     EXPECT_NEAR(seconds(*r, "time_by_state_s", "hold"), looked * hold_s, (looked + 1) * dt);
+  }
+}
+
+TEST(Explorer, ALookUpARampEndsBackingStraightDownOffItsSlope) {
+  // The ramp of ARampsTopHasAGoalUpItsSlopeOnlyWithUphillGoals (rising east over x 1.5-2.7
+  // to a 0.36 m top, unknown past x 3), the map fixed. With uphill_goals the robot climbs to
+  // a goal on the ramp, looks up it, then backs straight down, not turning, until the chassis
+  // is off the slope, and only then plans again; without, the ramp's top has no goal.
+  const CellSpec spec = room_spec(60, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 30; ++x) {
+      const size_t i = size_t(y) * 60 + size_t(x);
+      kind[i] = x >= 15 && x < 27 ? CellKind::inclined_ramp : CellKind::floor;
+      z[i] = 0.03f * float(std::clamp(x - 14, 0, 12));
+    }
+  }
+  const TraversabilityMap map = map_of(spec, kind, z);
+  for (const bool uphill_goals : {false, true}) {
+    ExplorationOptions options;
+    options.frontiers.uphill_goals = uphill_goals;
+    Explorer explorer(ControllerParams{}, options, [&](bool) { return map; });
+    Pose2 pose{0.55, 1.55, 0.0};
+    const double dt = 1.0 / 30.0;
+    double highest_x = pose.x_m, reversed_m = 0.0;
+    int reversals = 0;  // runs of ticks backing
+    bool backing = false, turned_backing = false, started_off_slope = false;
+    for (double t = 0; t < 300.0 && !explorer.done(); t += dt) {
+      const Twist u = explorer.update(pose, t);
+      if (u.v_mps < 0.0) {
+        if (!backing) {
+          ++reversals;
+          started_off_slope = started_off_slope || !explorer.on_slope(pose);
+        }
+        turned_backing = turned_backing || u.omega_radps != 0.0;
+        reversed_m += -u.v_mps * dt;
+      } else if (backing) {
+        EXPECT_FALSE(explorer.on_slope(pose)) << "stopped backing at x " << pose.x_m;
+      }
+      backing = u.v_mps < 0.0;
+      pose.yaw_rad = wrap_angle_rad(pose.yaw_rad + u.omega_radps * dt);
+      pose.x_m += u.v_mps * std::cos(pose.yaw_rad) * dt;
+      pose.y_m += u.v_mps * std::sin(pose.yaw_rad) * dt;
+      highest_x = std::max(highest_x, pose.x_m);
+    }
+    ASSERT_TRUE(explorer.done());
+    const nlohmann::json report = explorer.report();
+    if (!uphill_goals) {
+      EXPECT_EQ(report["descents"], 0);
+      EXPECT_LT(highest_x, 1.5) << "it stays off the ramp";
+      continue;
+    }
+    EXPECT_GE(report["descents"].get<int>(), 1) << report.dump(2);
+    EXPECT_EQ(reversals, report["descents"].get<int>());
+    EXPECT_GT(highest_x, 1.5) << "it stood on the ramp" << report["targets"].dump();
+    EXPECT_FALSE(started_off_slope);
+    EXPECT_FALSE(turned_backing);
+    EXPECT_GT(reversed_m, 0.1);
+    EXPECT_FALSE(explorer.on_slope(pose));
   }
 }
 

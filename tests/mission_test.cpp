@@ -205,6 +205,7 @@ TEST(Mission, TheReportRecordsTheOptionsItRanWith) {
   EXPECT_DOUBLE_EQ(o["look-hold"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(o["turn-in-place-above"].get<double>(), 0.0);
   EXPECT_EQ(o["level-ramp-goals"], false);
+  EXPECT_EQ(o["uphill-goals"], false);
   EXPECT_DOUBLE_EQ(o["pass-progress"].get<double>(), 2.0);
   EXPECT_EQ(o["level-ramps-are-floor"], false);
   EXPECT_DOUBLE_EQ(o["frontier-path-power"].get<double>(), 2.0);

@@ -73,7 +73,7 @@ exploration: {level_ramps_are_floor: false, look_at_start: false, frontier_path_
               goals_by_view: false, turn_cost_m: 0.4, ramp_cost: 1.25, unknown_gain: 0.3,
               look_round: true, tour: true, frontier_gain_cap: 60, look_faced_deg: 15,
               look_hold_s: 0.5, turn_in_place_above_deg: 40,
-              level_ramp_goals: true, pass_progress_m2: 3}
+              level_ramp_goals: true, uphill_goals: true, pass_progress_m2: 3}
 expect:
   - route_completed == true
 )"));
@@ -110,6 +110,7 @@ expect:
   EXPECT_DOUBLE_EQ(s.mission.exploration.look_hold_s, 0.5);
   EXPECT_DOUBLE_EQ(s.mission.exploration.turn_in_place_above_deg, 40.0);
   EXPECT_TRUE(s.mission.exploration.frontiers.level_ramp_goals);
+  EXPECT_TRUE(s.mission.exploration.frontiers.uphill_goals);
   EXPECT_DOUBLE_EQ(s.mission.exploration.pass_progress_m2, 3.0);
   EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.path_cost_power, 2.0);
   EXPECT_TRUE(s.mission.exploration.narrow_to_finish);
