@@ -469,12 +469,23 @@ bool Explorer::clear_behind(const Pose2& pose) const {
   // wide as the wheels' track plus their width.
   const Eigen::Vector2d back(-std::cos(pose.yaw_rad), -std::sin(pose.yaw_rad));
   const Eigen::Vector2d side(-back.y(), back.x());
+  // A drop too: a step down of more than max_step_m between two walkable cells on one of its
+  // lines (a platform's edge; a ramp's layers step a voxel, 0.1 m). Large seed 2 with uphill
+  // and level-ramp goals (session 32): three roll reflexes on the corridor bridge's platform,
+  // each backing the robot further towards its side, and it tipped over the edge.
   const double reach = 0.25 + options_.backoff_s * options_.backoff_speed_mps + 0.05;
-  for (double along = 0.0; along <= reach + 1e-9; along += 0.05) {
-    for (const double across : {-0.25, 0.0, 0.25}) {
+  const double max_step = map_->params().max_step_m;
+  for (const double across : {-0.25, 0.0, 0.25}) {
+    double last_z = std::numeric_limits<double>::quiet_NaN();
+    for (double along = 0.0; along <= reach + 1e-9; along += 0.05) {
       const Eigen::Vector2i c =
           map_->cell_of(Eigen::Vector2d(pose.x_m, pose.y_m) + along * back + across * side);
-      if (map_->contains(c) && map_->kind(map_->index(c)) == CellKind::obstacle) return false;
+      if (!map_->contains(c)) continue;
+      const size_t i = map_->index(c);
+      if (map_->kind(i) == CellKind::obstacle) return false;
+      if (!walkable(map_->kind(i))) continue;
+      if (last_z - map_->surface_z_m(i) > max_step) return false;
+      last_z = map_->surface_z_m(i);
     }
   }
   return true;

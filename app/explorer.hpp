@@ -238,7 +238,8 @@ class Explorer {
   void give_up_target(const std::string& outcome);
   // One more failure in a row: backing off (its command), or the end (stuck) past max_failures.
   Twist fail_and_back_off(double t_s, const Pose2& pose);
-  // No obstacle cell of the map lies in the strip a back-off from `pose` sweeps.
+  // No obstacle cell of the map, and no step down of more than max_step_m (a drop), lies in
+  // the strip a back-off from `pose` sweeps.
   bool clear_behind(const Pose2& pose) const;
   // One more look at (or drive failed near) the current frontier, or one more time its path
   // closed (or a drive to it failed) on the way.

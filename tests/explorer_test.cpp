@@ -811,6 +811,40 @@ TEST(Explorer, ALookUpARampEndsBackingStraightDownOffItsSlope) {
   }
 }
 
+TEST(Explorer, ATiltBacksOffOnlyWhereNoDropLiesBehind) {
+  // A platform 0.34 m high for y >= 1 m (unknown past y 3 m), the floor below it. A tilt reflex
+  // with the robot 0.2 m from the edge, its back to it: the back-off is held (backing would take a
+  // wheel over the edge); 1 m from it, it backs.
+  const CellSpec spec = room_spec(40, 40);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  for (size_t i = 0; i < z.size(); ++i) {
+    if (i / 40 >= 10) z[i] = 0.34f;
+    if (i / 40 >= 30) kind[i] = CellKind::unknown;  // a frontier to keep it exploring
+  }
+  const TraversabilityMap map = map_of(spec, kind, z);
+  for (const double y : {1.2, 2.0}) {
+    Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return map; });
+    // The look round at the start, turning in place, until the explorer holds its first map.
+    Pose2 pose{1.5, y, M_PI / 2};
+    double t = 0.0;
+    for (; t < 30.0 && !explorer.map(); t += 1.0 / 30.0)
+      pose.yaw_rad += explorer.update(pose, t).omega_radps / 30.0;
+    ASSERT_NE(explorer.map(), nullptr);
+    pose.yaw_rad = M_PI / 2;
+    const Twist u = explorer.update(pose, t, 0.0, deg_to_rad(13.0));
+    const nlohmann::json report = explorer.report();
+    EXPECT_EQ(report["tilt_reflexes"], 1);
+    if (y < 1.5) {
+      EXPECT_EQ(u.v_mps, 0.0);
+      EXPECT_EQ(report["backoffs_held"], 1);
+    } else {
+      EXPECT_LT(u.v_mps, 0.0);
+      EXPECT_EQ(report["backoffs_held"], 0);
+    }
+  }
+}
+
 TEST(Explorer, AnEnclosedStartEndsWithThatReason) {
   FakeWorld world(true);  // walls round the start, 1.4 m a side
   Explorer explorer(ControllerParams{}, ExplorationOptions{}, [&](bool) { return world.map(); });
