@@ -34,6 +34,24 @@ TraversabilityMap map_of(const CellSpec& spec, const std::vector<CellKind>& kind
   return TraversabilityMap(spec, kind, z, params);
 }
 
+// 6 x 3 m: floor for x < 1.5 m, a ramp rising 3 cm a cell eastwards to a 0.36 m platform at
+// x 2.7, unknown past x 3 m (the large arena's corridor bridge, session 31); `falling`: the
+// heights mirrored, the ramp falling towards the unknown.
+TraversabilityMap ramp_to_unknown(bool falling = false) {
+  const CellSpec spec = room_spec(60, 30);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 30; ++x) {
+      const size_t i = size_t(y) * 60 + size_t(x);
+      kind[i] = x >= 15 && x < 27 ? CellKind::inclined_ramp : CellKind::floor;
+      const float up = 0.03f * float(std::clamp(x - 14, 0, 12));
+      z[i] = falling ? 0.36f - up : up;
+    }
+  }
+  return map_of(spec, kind, z);
+}
+
 TEST(Frontiers, TheEdgeOfTheSeenFloorIsOneClusterWithAGoalInView) {
   // 6 x 3 m: floor seen for x < 3 m, unknown beyond.
   const CellSpec spec = room_spec(60, 30);
@@ -356,21 +374,10 @@ TEST(Frontiers, APlatformsTopLabelledRampHoldsGoalsOnlyWithLevelRampGoals) {
 }
 
 TEST(Frontiers, ARampsTopHasAGoalUpItsSlopeOnlyWithUphillGoals) {
-  // Floor for x < 1.5 m, a ramp rising 3 cm a cell eastwards to a 0.36 m platform at x 2.7,
-  // unknown past x 3 m (the large arena's corridor bridge, session 31). Every cell from which
+  // ramp_to_unknown (the large arena's corridor bridge, session 31). Every cell from which
   // the camera would see the platform's edge lies on the ramp or within the ramp clearance of
   // it: no goal. With uphill_goals a goal stands on the ramp facing up it.
-  const CellSpec spec = room_spec(60, 30);
-  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
-  std::vector<float> z(spec.cell_count(), 0.0f);
-  for (int y = 0; y < 30; ++y) {
-    for (int x = 0; x < 30; ++x) {
-      const size_t i = size_t(y) * 60 + size_t(x);
-      kind[i] = x >= 15 && x < 27 ? CellKind::inclined_ramp : CellKind::floor;
-      z[i] = 0.03f * float(std::clamp(x - 14, 0, 12));
-    }
-  }
-  const TraversabilityMap map = map_of(spec, kind, z);
+  const TraversabilityMap map = ramp_to_unknown();
   const std::vector<double> dist = map.distances_from({map.index(map.cell_of({0.55, 1.55}))});
   for (const bool uphill_goals : {false, true}) {
     FrontierParams params;
@@ -396,9 +403,7 @@ TEST(Frontiers, ARampsTopHasAGoalUpItsSlopeOnlyWithUphillGoals) {
   }
   // Facing down a slope is no goal: the same map mirrored (the ramp falls towards the unknown,
   // the robot on a platform west of it) has none with uphill_goals either.
-  std::vector<float> down(z.size());
-  for (size_t i = 0; i < z.size(); ++i) down[i] = 0.36f - z[i];
-  const TraversabilityMap falling = map_of(spec, kind, down);
+  const TraversabilityMap falling = ramp_to_unknown(true);
   FrontierParams params;
   params.uphill_goals = true;
   std::vector<FrontierCluster> clusters = find_frontiers(falling, params);
@@ -752,21 +757,11 @@ TEST(Explorer, ArcsAndShortLooksTurnLessInPlaceAndSeeTheRoomAsWell) {
 }
 
 TEST(Explorer, ALookUpARampEndsBackingStraightDownOffItsSlope) {
-  // The ramp of ARampsTopHasAGoalUpItsSlopeOnlyWithUphillGoals (rising east over x 1.5-2.7
-  // to a 0.36 m top, unknown past x 3), the map fixed. With uphill_goals the robot climbs to
+  // ramp_to_unknown (rising east over x 1.5-2.7 to a 0.36 m top, unknown past x 3), the map
+  // fixed. With uphill_goals the robot climbs to
   // a goal on the ramp, looks up it, then backs straight down, not turning, until the chassis
   // is off the slope, and only then plans again; without, the ramp's top has no goal.
-  const CellSpec spec = room_spec(60, 30);
-  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
-  std::vector<float> z(spec.cell_count(), 0.0f);
-  for (int y = 0; y < 30; ++y) {
-    for (int x = 0; x < 30; ++x) {
-      const size_t i = size_t(y) * 60 + size_t(x);
-      kind[i] = x >= 15 && x < 27 ? CellKind::inclined_ramp : CellKind::floor;
-      z[i] = 0.03f * float(std::clamp(x - 14, 0, 12));
-    }
-  }
-  const TraversabilityMap map = map_of(spec, kind, z);
+  const TraversabilityMap map = ramp_to_unknown();
   for (const bool uphill_goals : {false, true}) {
     ExplorationOptions options;
     options.frontiers.uphill_goals = uphill_goals;
