@@ -233,8 +233,8 @@ int main(int argc, char** argv) {
                         "labelled ramp; FrontierParams)");
   mission_cmd->add_flag("--uphill-goals,!--no-uphill-goals",
                         mission.exploration.frontiers.uphill_goals,
-                        "Goals on or beside a rising ramp that face straight up its slope "
-                        "(FrontierParams)");
+                        "Goals on a rising ramp that face straight up its slope, a look "
+                        "there ending backing down off it (FrontierParams)");
   mission_cmd->add_flag("--tour,!--no-tour", mission.exploration.frontiers.tour,
                         "Take the frontiers in the order of the cheapest tour through them, "
                         "not the best scored first (FrontierParams)");
@@ -589,8 +589,8 @@ int main(int argc, char** argv) {
   bool trav_uphill_goals = false;
   CLI::Option* trav_uphill_goals_flag =
       trav_cmd->add_flag("--uphill-goals,!--no-uphill-goals", trav_uphill_goals,
-                         "With --frontiers: goals on or beside a rising ramp facing up it "
-                         "(default: as the run had it; FrontierParams)");
+                         "With --frontiers: goals on a rising ramp facing up it (default: as "
+                         "the run had it; FrontierParams)");
   bool trav_no_victims = false;
   trav_cmd->add_flag("--no-victims", trav_no_victims,
                      "Leave the found victims out (the explorer marks them as obstacles)");

@@ -114,11 +114,11 @@ enum class Refusal {
 };
 // A goal faces up a ramp when the frontier cell lies within kUpAngleDeg of its cell's fitted
 // slope (TraversabilityMap::slope_of; the voxel layers' steps leave the surface's own
-// heights too coarse to tell 8 deg from 18, and a goal looking 18 deg across the corridor
-// bridge's ramp tilted the robot 12 deg as it turned there, session 32), and the ramp goes on
-// kUpSideM to either side of it (the chassis' half width, 0.25 m, the goal tolerance, 0.15 m,
-// and half a cell of the labels' spread past the ramp's edge): not beside the ramp's side,
-// where the ground beside it is a drop.
+// heights too coarse to tell 8 deg from 18: a rule on them gave large seed 2 goals 18-20 deg
+// across the corridor bridge's ramp, and two 12 deg roll reflexes there, session 32), and the
+// ramp goes on kUpSideM to either side of it (the chassis' half width, 0.25 m, the goal
+// tolerance, 0.15 m, and half a cell of the labels' spread past the ramp's edge): not beside
+// the ramp's side, where the ground beside it is a drop.
 constexpr double kUpAngleDeg = 10.0, kUpSideM = 0.45;
 
 // True when a goal on rising ramp cell gi, facing cell f, looks straight up its slope

@@ -53,12 +53,15 @@ struct FrontierParams {
   // Measured there (seeds 1-4 at 1800 s): 0.846, 0.888, 0.794 and 0.815 of the floor against
   // 0.868, 0.849, 0.826 and 0.870; the small and generated arenas as they were.
   bool level_ramp_goals = false;
-  // Goals on or beside a rising ramp when the frontier cell they face lies straight up its
-  // slope (faces_up_slope: the surface 0.3 m ahead 8 cm above the one 0.3 m behind, level
-  // across): the robot climbs to such a goal facing its look, and the look's turn is small.
-  // Off: the top of a ramp has no goal below it. The large arena's corridor bridge (its
-  // platform 2.4 m up a ramp, the strips beside it margin-blocked) then keeps the east half
-  // unseen: large seed 3 ended `explored` with 0.40 of the floor (session 31).
+  // Goals on a rising ramp when the frontier cell they face lies within 10 deg of the ramp's
+  // fitted slope and the ramp goes on 0.45 m to either side (faces_up_slope): the robot
+  // climbs to such a goal facing its look, its turn there is small, and the look ends backing
+  // straight down off the slope (ExplorationOptions::descend_max_m). Off: the top of a ramp
+  // has no goal below it, and the large arena's corridor bridge (its platform atop a 1.2 m ramp,
+  // the strips beside it margin-blocked) kept its east half unseen in large seeds 3-4 with
+  // short looks and level-ramp goals (0.40 of the floor, session 31). On with those (session
+  // 32, seeds 1-4 at 1800 s): both cross, but the robot stands on the 1.2 m wide bridge more,
+  // and seed 2 tipped over its platform's side (README "Exploration").
   bool uphill_goals = false;
   // The camera, as the goals are chosen: ahead of the robot's centre, its height above the
   // ground the robot stands on (the P3-AT's mount: 0.15 m ahead, 0.2 m above the chassis'
