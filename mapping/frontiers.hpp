@@ -61,7 +61,8 @@ struct FrontierParams {
   // the strips beside it margin-blocked) kept its east half unseen in large seeds 3-4 with
   // short looks and level-ramp goals (0.40 of the floor, session 31). On with those (session
   // 32, seeds 1-4 at 1800 s): both cross, but the robot stands on the 1.2 m wide bridge more,
-  // and seed 2 tipped over its platform's side (README "Exploration").
+  // and seed 2 tipped over its platform's side (before Explorer::clear_behind held back-offs
+  // towards a drop; with that, 0.863 and the goal reached: README "Exploration").
   bool uphill_goals = false;
   // The camera, as the goals are chosen: ahead of the robot's centre, its height above the
   // ground the robot stands on (the P3-AT's mount: 0.15 m ahead, 0.2 m above the chassis'
