@@ -324,6 +324,10 @@ int main(int argc, char** argv) {
   bool from_route_end = false;
   mission_cmd->add_flag("--nav-from-route-end", from_route_end,
                         "Drive to the goal from where the route ended (default: from the start)");
+  mission_cmd->add_flag("--ramp-passages,!--no-ramp-passages", mission.navigation.ramp_passages,
+                        "Navigating, drive a leg that would turn on (or cut across) an inclined "
+                        "ramp's slope as the map's path up or down it, to the first node past "
+                        "the ramp (default: on; NavigationOptions)");
   add_graph_options(*mission_cmd, mission.topology);
   mission_cmd->add_option("--seg-model", mission.semantic.model,
                           "Segmentation weights (default: assets/models/dgcnn_slim.pt)");

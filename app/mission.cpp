@@ -99,6 +99,7 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"no-semantic", !o.semantic_map},
           {"no-navigate", !o.navigate},
           {"nav-from-route-end", !o.navigate_from_start},
+          {"ramp-passages", o.navigation.ramp_passages},
           {"all-free-edges", o.topology.graph.keep_all_free_edges},
           {"cover-radius", o.topology.graph.floor_cover_radius_m},
           {"detour-ratio", ratio(o.topology.graph.detour_ratio)},

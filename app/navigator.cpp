@@ -14,7 +14,98 @@ Navigator::Navigator(const ControllerParams& controller, const NavigationOptions
       options_(options),
       topo_(std::move(topology)),
       map_(map),
-      goal_m_(goal_m) {}
+      level_map_(map),
+      goal_m_(goal_m) {
+  level_map_.set_level_wheels_on_paths(true);
+}
+
+bool Navigator::on_slope(const Eigen::Vector2d& q) const {
+  return map_.rises_within(q, map_.params().robot_radius_m);
+}
+
+size_t Navigator::passage_points(const Eigen::Vector2d& p) const {
+  if (!options_.ramp_passages) return 0;
+  const size_t count = plan_.size() + 1;  // the nodes, then the goal
+  bool needed = false;
+  Eigen::Vector2d from = p;
+  for (size_t k = 0; k < count; ++k) {
+    const Eigen::Vector2d q = leg_point(k);
+    // A straight leg the graph's check lets across a ramp's slope.
+    if (map_.segment_drivable(from, q) && !level_map_.segment_drivable(from, q)) needed = true;
+    // The first point off the slope (or the goal) ends the passage.
+    if (k + 1 == count || !on_slope(q)) return needed ? k + 1 : 0;
+    // A turn on the slope.
+    const Eigen::Vector2d in = q - from, out = leg_point(k + 1) - q;
+    if (in.norm() > 1e-6 && out.norm() > 1e-6) {
+      const double turn = std::acos(std::clamp(in.normalized().dot(out.normalized()), -1.0, 1.0));
+      if (turn > deg_to_rad(options_.ramp_turn_deg)) needed = true;
+    }
+    from = q;
+  }
+  return 0;
+}
+
+void Navigator::start_leg(const Eigen::Vector2d& p, double t_s) {
+  passage_.clear();
+  passage_points_ = 0;
+  target_m_ = to_goal_ ? goal_m_ : node_m(plan_.front());
+  double length = (target_m_ - p).norm();
+  if (const size_t points = passage_points(p); points > 0) {
+    const Eigen::Vector2d end = leg_point(points - 1);
+    // From the free cell at (or nearest) the robot to the one at (or nearest) the passage's end.
+    const auto free_cell = [&](const Eigen::Vector2d& q, size_t& cell) {
+      Eigen::Vector2d at = q;
+      if (!level_map_.free_at(q) && !level_map_.nearest_free(q, options_.goal_snap_m, at)) {
+        return false;
+      }
+      cell = level_map_.index(level_map_.cell_of(at));
+      return true;
+    };
+    size_t source = 0, goal = 0;
+    std::vector<size_t> cells;
+    double path_m = 0.0;
+    if (free_cell(p, source) && free_cell(end, goal)) {
+      std::vector<std::uint8_t> target(level_map_.spec().cell_count(), 0);
+      target[goal] = 1;
+      cells = level_map_.path_between({source}, target, &path_m);
+    }
+    if (cells.empty()) {
+      ++passage_paths_missing_;  // the straight legs, as planned
+    } else {
+      for (const size_t i : cells) passage_.push_back(level_map_.centre_of(i));
+      passage_next_ = 0;
+      passage_points_ = points;
+      to_goal_ = points > plan_.size();
+      target_m_ = end;
+      length = path_m;
+      ++ramp_passages_;
+      next_waypoint(p);
+    }
+  }
+  leg_start_s_ = t_s;
+  leg_budget_s_ = options_.slack_s + 2.0 * length / controller_.speed_mps;
+}
+
+void Navigator::next_waypoint(const Eigen::Vector2d& p) {
+  size_t best = passage_.size();
+  double along = 0.0;
+  for (size_t j = passage_next_; j < passage_.size(); ++j) {
+    if (j > passage_next_) along += (passage_[j] - passage_[j - 1]).norm();
+    if (along > options_.lookahead_m) break;
+    if (!level_map_.segment_drivable(p, passage_[j])) {
+      if (best == passage_.size()) best = j;  // the next point of the path as it is
+      break;
+    }
+    best = j;
+  }
+  if (best == passage_.size()) {
+    waypoint_m_ = target_m_;
+    passage_next_ = passage_.size();
+    return;
+  }
+  waypoint_m_ = passage_[best];
+  passage_next_ = best + 1;
+}
 
 int Navigator::nearest_node(const Eigen::Vector2d& p, bool need_free_segment) const {
   int best = -1, best_any = -1;
@@ -85,10 +176,8 @@ void Navigator::plan(const Pose2& pose, double t_s) {
     from_node_ = -1;
   }
   to_goal_ = plan_.empty();
-  target_m_ = to_goal_ ? goal_m_ : topo_.nodes[size_t(plan_.front())].position_m.head<2>();
   if (legs_.size() < kMaxLegs) legs_.push_back({t_s, start, to_goal_ ? -1 : plan_.front()});
-  leg_start_s_ = t_s;
-  leg_budget_s_ = options_.slack_s + 2.0 * (target_m_ - p).norm() / controller_.speed_mps;
+  start_leg(p, t_s);
   state_ = State::drive;
 }
 
@@ -114,19 +203,22 @@ Twist Navigator::update(const Pose2& pose, double t_s) {
   }
   const double tolerance = to_goal_ ? options_.goal_tolerance_m : controller_.waypoint_tolerance_m;
   if ((target_m_ - p).norm() <= tolerance) {
+    // The nodes a passage passes count as reached, without a stop at each.
+    const size_t nodes = std::min(plan_.size(), std::max<size_t>(1, passage_points_));
+    passage_.clear();
+    passage_points_ = 0;
     if (to_goal_) {
+      nodes_reached_ += int(plan_.size());
       finish("goal_reached", true);
       return Twist{};
     }
-    ++nodes_reached_;
-    from_node_ = at_node_ = plan_.front();
-    plan_.erase(plan_.begin());
+    nodes_reached_ += int(nodes);
+    from_node_ = at_node_ = plan_[nodes - 1];
+    plan_.erase(plan_.begin(), plan_.begin() + std::ptrdiff_t(nodes));
     if (plan_.empty()) {
       // At the goal's node: on to the goal itself.
       to_goal_ = true;
-      target_m_ = goal_m_;
-      leg_start_s_ = t_s;
-      leg_budget_s_ = options_.slack_s + 2.0 * (target_m_ - p).norm() / controller_.speed_mps;
+      start_leg(p, t_s);
       return Twist{};
     }
     // The study's rule: stop at each node and replan.
@@ -147,7 +239,11 @@ Twist Navigator::update(const Pose2& pose, double t_s) {
     until_s_ = t_s + options_.backoff_s;
     return Twist{-options_.backoff_speed_mps, 0.0};
   }
-  const Eigen::Vector2d d = target_m_ - p;
+  if (!passage_.empty() && passage_next_ < passage_.size() &&
+      (waypoint_m_ - p).norm() <= controller_.waypoint_tolerance_m) {
+    next_waypoint(p);
+  }
+  const Eigen::Vector2d d = (passage_.empty() ? target_m_ : waypoint_m_) - p;
   const double error = wrap_angle_rad(std::atan2(d.y(), d.x()) - pose.yaw_rad);
   Twist twist;
   twist.omega_radps = RouteFollower::turn_rate(controller_, error);
@@ -175,6 +271,8 @@ nlohmann::json Navigator::report() const {
           {"nodes_reached", nodes_reached_},
           {"replans", replans_},
           {"legs_given_up", tries_},
+          {"ramp_passages", ramp_passages_},
+          {"ramp_passage_paths_missing", passage_paths_missing_},
           {"goal_snapped", goal_snaps_ > 0},
           {"nearest_node_to_goal", nearest_node(goal_m_, false)}};
 }

@@ -350,6 +350,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
     localization.finish();
   }
 
+  if (top.has("navigation")) {
+    // The drive to the goal after the mapping drive (README "Topological map and navigation").
+    FieldReader navigation = top.map("navigation");
+    m.navigation.ramp_passages = navigation.boolean_or("ramp_passages", m.navigation.ramp_passages);
+    navigation.finish();
+  }
+
   if (top.has("modules")) {
     FieldReader modules = top.map("modules");
     m.semantic_map = modules.boolean_or("semantic_map", true);

@@ -153,6 +153,9 @@ class TraversabilityMap {
     params_.robot_radius_m = radius_m;
     margins_stale_ = true;
   }
+  // Paths and straight segments keep the wheels level from now on (level_wheels_on_paths; the
+  // margins do not change).
+  void set_level_wheels_on_paths(bool on) { params_.level_wheels_on_paths = on; }
 
   const CellSpec& spec() const { return spec_; }
   const TraversabilityParams& params() const { return params_; }
@@ -171,21 +174,31 @@ class TraversabilityMap {
   CellKind kind(size_t i) const { return kind_[i]; }
   // The ground the camera has seen: cells not unknown and not unseen (m^2).
   double known_area_m2() const;
-  // Some cell whose centre lies within radius_m of p (world x, y) is of a kind `wanted`
-  // accepts.
+  // Some cell whose centre lies within radius_m of p (world x, y) is one `wanted` accepts
+  // (called with the cell's index).
   template <typename Wanted>
-  bool kind_within(const Eigen::Vector2d& p_m, double radius_m, Wanted&& wanted) const {
+  bool cell_within(const Eigen::Vector2d& p_m, double radius_m, Wanted&& wanted) const {
     const int r = int(std::ceil(radius_m / spec_.resolution_m));
     const Eigen::Vector2i c = cell_of(p_m);
     for (int dy = -r; dy <= r; ++dy) {
       for (int dx = -r; dx <= r; ++dx) {
         const Eigen::Vector2i q(c.x() + dx, c.y() + dy);
-        if (contains(q) && (centre_of(q) - p_m).norm() <= radius_m && wanted(kind_[index(q)])) {
+        if (contains(q) && (centre_of(q) - p_m).norm() <= radius_m && wanted(index(q))) {
           return true;
         }
       }
     }
     return false;
+  }
+  // Some cell whose centre lies within radius_m of p is of a kind `wanted` accepts.
+  template <typename Wanted>
+  bool kind_within(const Eigen::Vector2d& p_m, double radius_m, Wanted&& wanted) const {
+    return cell_within(p_m, radius_m, [&](size_t i) { return wanted(kind_[i]); });
+  }
+  // Some cell whose centre lies within radius_m of p is an inclined-ramp cell that rises
+  // (ramp_rises): a robot standing there has a slope under its chassis.
+  bool rises_within(const Eigen::Vector2d& p_m, double radius_m) const {
+    return cell_within(p_m, radius_m, [&](size_t i) { return ramp_rises(i); });
   }
   float surface_z_m(size_t i) const { return surface_z_[i]; }
   // The robot's centre may stand here: walkable, no obstacle or drop within the robot's

@@ -67,6 +67,7 @@ sensing:
   odometry: {gyro_bias: 0.001}
 rates: {metric_map: 15, victim_detector: 10, semantic_points: 30, segmentation_passes: 1}
 modules: {navigate: false}
+navigation: {ramp_passages: false}
 localization: {wall_match: false}
 exploration: {level_ramps_are_floor: false, look_at_start: false, frontier_path_power: 2,
               narrow_to_finish: true, fitted_ramp_slopes: false, goal_ramp_clearance_m: 0.3,
@@ -91,6 +92,7 @@ expect:
   EXPECT_EQ(s.mission.semantic.every_n_frames, 1);
   EXPECT_DOUBLE_EQ(s.mission.semantic.segment_every_s, 1.0);
   EXPECT_FALSE(s.mission.navigate);
+  EXPECT_FALSE(s.mission.navigation.ramp_passages);
   EXPECT_TRUE(s.mission.victim_search);
   EXPECT_FALSE(s.mission.wall_match);
   EXPECT_TRUE(s.mission.height_anchor);  // the default
@@ -138,6 +140,8 @@ TEST_F(ScenarioFiles, BadFilesAreRefusedWithTheLineAndField) {
        "localization.wall_matcher: unknown field"},
       {"localization: {height_anchor: 2}\nexpect: [route_completed == true]\n",
        "localization.height_anchor:"},
+      {"navigation: {ramp_passage: false}\nexpect: [route_completed == true]\n",
+       "navigation.ramp_passage: unknown field"},
       {"exploration: {frontier_path_power: 5}\nexpect: [route_completed == true]\n",
        "exploration.frontier_path_power: expected a number from 1 to 4"},
       {"exploration: {ramp_cost: 0.5}\nexpect: [route_completed == true]\n",

@@ -895,6 +895,75 @@ TEST(Navigator, AGoalInsideAWallOrOutsideTheArenaIsReportedNotDrivenTo) {
   }
 }
 
+// A bridge's west half as the large arena's maps hold it: floor, a 1.2 m ramp rising east over
+// x 1.9-3.1 m (y 1.0-2.2 m), a platform 0.339 m high beyond it; and the graph of session 32's
+// tip-over: a node on the floor beside the ramp's foot, the next 0.35 m up the ramp reached
+// from the side, another up it 60 deg round, then the platform.
+TraversabilityMap bridge_map() {
+  CellSpec spec;
+  spec.dims = Eigen::Vector2i(70, 32);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::floor);
+  std::vector<float> z(spec.cell_count(), 0.0f);
+  for (int y = 10; y < 22; ++y) {
+    for (int x = 19; x < 70; ++x) {
+      const size_t i = size_t(y) * 70 + size_t(x);
+      kind[i] = x < 31 ? CellKind::inclined_ramp : CellKind::flat_ramp;
+      z[i] = x < 31 ? float(0.339 * (x - 18.5) / 12.0) : 0.339f;
+    }
+  }
+  TraversabilityMap map(spec, kind, z, TraversabilityParams{});
+  map.update_margins();
+  return map;
+}
+
+Topology bridge_graph() {
+  Topology t;
+  t.nodes = {{{0.8, 0.5, 0}, 3, -1},
+             {{2.15, 0.6, 0}, 3, -1},
+             {{2.3, 1.4, 0.1}, 2, -1},
+             {{2.8, 1.7, 0.25}, 2, -1},
+             {{4.2, 1.6, 0.339}, 1, -1}};
+  t.edges = {{0, 1, 1.35}, {1, 2, 0.81}, {2, 3, 0.58}, {3, 4, 1.4}};
+  return t;
+}
+
+// The navigation over bridge_graph: whether the robot ever headed more than 25 deg off the
+// ramp's slope with its centre over a rising ramp cell 5 cm up or more (a corner of the ramp's
+// foot cut on the way to it is no slope), and the navigator's report.
+std::pair<bool, nlohmann::json> cross_the_bridge(bool ramp_passages) {
+  const TraversabilityMap map = bridge_map();
+  NavigationOptions options;
+  options.ramp_passages = ramp_passages;
+  Navigator nav(ControllerParams{}, options, bridge_graph(), map, {5.5, 1.6});
+  Pose2 pose{0.8, 0.5, 0.0};
+  bool across = false;
+  const double dt = 1.0 / 30.0;
+  for (double t = 0; t < 300.0 && !nav.done(); t += dt) {
+    const Twist u = nav.update(pose, t);
+    pose.yaw_rad = wrap_angle_rad(pose.yaw_rad + u.omega_radps * dt);
+    pose.x_m += u.v_mps * std::cos(pose.yaw_rad) * dt;
+    pose.y_m += u.v_mps * std::sin(pose.yaw_rad) * dt;
+    const Eigen::Vector2i c = map.cell_of({pose.x_m, pose.y_m});
+    if (map.contains(c) && map.ramp_rises(map.index(c)) && map.surface_z_m(map.index(c)) > 0.05 &&
+        std::abs(std::sin(pose.yaw_rad)) > std::sin(deg_to_rad(25.0))) {
+      across = true;
+    }
+  }
+  EXPECT_TRUE(nav.goal_reached()) << nav.end_reason();
+  return {across, nav.report()};
+}
+
+TEST(Navigator, ARampPassageDrivesUpTheSlopeWhereTheLegsWouldTurnOnIt) {
+  // The study's legs: across the ramp to node 2, a 60 deg turn on the slope.
+  EXPECT_TRUE(cross_the_bridge(false).first);
+  // The passage: the map's level-wheel path from node 1 to the platform's node, straight up.
+  const auto [across, report] = cross_the_bridge(true);
+  EXPECT_FALSE(across) << report.dump();
+  EXPECT_EQ(report["ramp_passages"].get<int>(), 1);
+  EXPECT_EQ(report["ramp_passage_paths_missing"].get<int>(), 0);
+  EXPECT_EQ(report["nodes_reached"].get<int>(), 4);  // 1 to 4: the robot starts at 0
+}
+
 // The whole pipeline on the small arena: the mapping drive (odometry, noisy depth), the
 // semantic map, the topological map over them, and the drive from the start to the goal.
 TEST(Navigation, SmallArenaMissionReachesTheGoalOverItsOwnMaps) {
