@@ -174,6 +174,12 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   mission_cmd
+      ->add_option("--near-gain-cap", mission.exploration.frontiers.near_gain_cap_cells,
+                   "A frontier whose path costs at most 4 m counts its cells up to this many "
+                   "(0: off; FrontierParams)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  mission_cmd
       ->add_option("--unknown-gain", mission.exploration.frontiers.unknown_gain,
                    "Each unknown cell a target's look would see adds this much to its "
                    "frontier's gain (0: the frontier's cells alone; FrontierParams)")

@@ -70,6 +70,7 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"turn-cost", o.exploration.frontiers.turn_cost_m_per_rad},
           {"unknown-gain", o.exploration.frontiers.unknown_gain},
           {"frontier-gain-cap", o.exploration.frontiers.gain_cap_cells},
+          {"near-gain-cap", o.exploration.frontiers.near_gain_cap_cells},
           {"look-round", o.exploration.look_round},
           {"tour", o.exploration.frontiers.tour},
           {"narrow-to-finish", o.exploration.narrow_to_finish},

@@ -308,6 +308,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
     f.level_ramp_goals = exploration.boolean_or("level_ramp_goals", f.level_ramp_goals);
     f.uphill_goals = exploration.boolean_or("uphill_goals", f.uphill_goals);
     f.gain_cap_cells = exploration.positive_integer_or("frontier_gain_cap", f.gain_cap_cells);
+    if (exploration.has("near_gain_cap")) {
+      const double cap = exploration.number_or("near_gain_cap", 0.0);
+      if (!(cap >= 0.0 && cap <= 1e6 && cap == std::floor(cap))) {
+        exploration.fail("near_gain_cap", "expected a whole number of cells, 0 (off) or more");
+      }
+      f.near_gain_cap_cells = int(cap);
+    }
     m.exploration.narrow_to_finish =
         exploration.boolean_or("narrow_to_finish", m.exploration.narrow_to_finish);
     m.exploration.second_looks = exploration.boolean_or("second_looks", m.exploration.second_looks);

@@ -85,9 +85,13 @@ size_t unknown_in_view(const TraversabilityMap& map, size_t g, size_t f,
                       params.view_min_m, params.unknown_range_m);
 }
 
-// A cluster's gain: its cells, capped, and with unknown_gain the unknown its look sees.
+// A cluster's gain: its cells, capped (near_gain_cap_cells for one near the robot), and with
+// unknown_gain the unknown its look sees.
 double cluster_gain(const FrontierCluster& cluster, const FrontierParams& params) {
-  return double(std::min<size_t>(cluster.cells.size(), size_t(params.gain_cap_cells))) +
+  const int cap = cluster.path_m <= params.near_gain_m
+                      ? std::max(params.gain_cap_cells, params.near_gain_cap_cells)
+                      : params.gain_cap_cells;
+  return double(std::min<size_t>(cluster.cells.size(), size_t(cap))) +
          params.unknown_gain * double(cluster.unknown_in_view);
 }
 

@@ -25,6 +25,13 @@ struct FrontierParams {
   // floor against 0.868, 0.849, 0.826 and 0.870: room N1's inside, seen from its doorway,
   // then outweighs the corridor ahead, but so do the rooms' leftovers 20 m back.
   int gain_cap_cells = 40;
+  // A cluster whose path costs at most near_gain_m (the paths' costs, in metres) counts its
+  // cells up to near_gain_cap_cells instead (when that is more; 0: off): a room seen from its
+  // doorway then outweighs the corridor's frontier ahead, while the leftovers of rooms left
+  // behind stay capped at gain_cap_cells (the cap of 150 for all drew the robot 20 m back to
+  // them, session 30). `--near-gain-cap`; measured in session 33 (README "Exploration").
+  int near_gain_cap_cells = 0;
+  double near_gain_m = 4.0;
   double cost_offset_m = 1.0;  // score = gain / (path_m + cost_offset_m)^path_cost_power
   // 1: a frontier twice as far is worth half as much. 2 keeps the robot on the frontiers near
   // it: in the large arena the robot left small frontiers behind in the rooms it had explored

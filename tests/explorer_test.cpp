@@ -80,6 +80,32 @@ TEST(Frontiers, TheEdgeOfTheSeenFloorIsOneClusterWithAGoalInView) {
   EXPECT_GT(c.score, 0.0);
 }
 
+TEST(Frontiers, ANearClusterCountsItsCellsUpToTheNearGainCap) {
+  // 12 x 6 m, floor seen for x < 3 m: one cluster of 60 cells (the column x = 29), its goal
+  // about 0.85 m from the robot.
+  const CellSpec spec = room_spec(120, 60);
+  std::vector<CellKind> kind(spec.cell_count(), CellKind::unknown);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 30; ++x) kind[size_t(y) * 120 + size_t(x)] = CellKind::floor;
+  const TraversabilityMap map = map_of(spec, kind);
+  const std::vector<double> dist = map.distances_from({map.index(map.cell_of({0.5, 3.0}))});
+  const auto gain = [&](int near_cap, double near_m) {
+    FrontierParams params;
+    params.near_gain_cap_cells = near_cap;
+    params.near_gain_m = near_m;
+    std::vector<FrontierCluster> clusters = find_frontiers(map, params);
+    EXPECT_EQ(clusters.size(), 1u);
+    score_frontiers(map, dist, params, clusters);
+    EXPECT_NE(clusters.at(0).goal_cell, SIZE_MAX);
+    EXPECT_LT(clusters[0].path_m, 1.5);
+    return clusters[0].gain;
+  };
+  const double capped = gain(0, 4.0);
+  EXPECT_NEAR(gain(150, 4.0) - capped, 20.0, 1e-9);  // 60 cells counted, not 40
+  EXPECT_NEAR(gain(50, 4.0) - capped, 10.0, 1e-9);
+  EXPECT_NEAR(gain(150, 0.5) - capped, 0.0, 1e-9);  // beyond near_gain_m: the usual cap
+}
+
 TEST(Frontiers, ThePathCostPowerPutsANearSmallFrontierBeforeAFarLargeOne) {
   // 10 x 3 m of floor, the robot at x 4 m; a 2 x 5-cell unknown patch west of it (14 frontier
   // cells, viewed from 1.0 m away), a 10 x 5 one east (30 cells, 2.3 m away). Power 1:

@@ -72,7 +72,7 @@ localization: {wall_match: false}
 exploration: {level_ramps_are_floor: false, look_at_start: false, frontier_path_power: 2,
               narrow_to_finish: true, fitted_ramp_slopes: false, goal_ramp_clearance_m: 0.3,
               goals_by_view: false, turn_cost_m: 0.4, ramp_cost: 1.25, unknown_gain: 0.3,
-              look_round: true, tour: true, frontier_gain_cap: 60, look_faced_deg: 15,
+              look_round: true, tour: true, frontier_gain_cap: 60, near_gain_cap: 150, look_faced_deg: 15,
               look_hold_s: 0.5, turn_in_place_above_deg: 40,
               level_ramp_goals: true, uphill_goals: true, pass_progress_m2: 3}
 expect:
@@ -108,6 +108,7 @@ expect:
   EXPECT_TRUE(s.mission.exploration.look_round);
   EXPECT_TRUE(s.mission.exploration.frontiers.tour);
   EXPECT_EQ(s.mission.exploration.frontiers.gain_cap_cells, 60);
+  EXPECT_EQ(s.mission.exploration.frontiers.near_gain_cap_cells, 150);
   EXPECT_DOUBLE_EQ(s.mission.exploration.look_faced_deg, 15.0);
   EXPECT_DOUBLE_EQ(s.mission.exploration.look_hold_s, 0.5);
   EXPECT_DOUBLE_EQ(s.mission.exploration.turn_in_place_above_deg, 40.0);
@@ -144,6 +145,8 @@ TEST_F(ScenarioFiles, BadFilesAreRefusedWithTheLineAndField) {
        "navigation.ramp_passage: unknown field"},
       {"exploration: {frontier_path_power: 5}\nexpect: [route_completed == true]\n",
        "exploration.frontier_path_power: expected a number from 1 to 4"},
+      {"exploration: {near_gain_cap: 2.5}\nexpect: [route_completed == true]\n",
+       "exploration.near_gain_cap: expected a whole number of cells"},
       {"exploration: {ramp_cost: 0.5}\nexpect: [route_completed == true]\n",
        "exploration.ramp_cost: expected a number from 1 to 100"},
       {"exploration: {look_faced_deg: 40}\nexpect: [route_completed == true]\n",
