@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -823,8 +824,10 @@ TEST(Traversability, AStraightLegOverARampRunsAlongItsSlope) {
   }
 }
 
-// Integrates a unicycle under the navigator's commands; returns the end pose.
-Pose2 drive(Navigator& nav, Pose2 pose, double seconds, bool stuck = false) {
+// Integrates a unicycle under the navigator's commands, calling `each` with every pose it
+// moves to; returns the end pose.
+Pose2 drive(Navigator& nav, Pose2 pose, double seconds, bool stuck = false,
+            const std::function<void(const Pose2&)>& each = {}) {
   const double dt = 1.0 / 30.0;
   for (double t = 0; t < seconds && !nav.done(); t += dt) {
     const Twist u = nav.update(pose, t);
@@ -832,6 +835,7 @@ Pose2 drive(Navigator& nav, Pose2 pose, double seconds, bool stuck = false) {
     pose.yaw_rad = wrap_angle_rad(pose.yaw_rad + u.omega_radps * dt);
     pose.x_m += u.v_mps * std::cos(pose.yaw_rad) * dt;
     pose.y_m += u.v_mps * std::sin(pose.yaw_rad) * dt;
+    if (each) each(pose);
   }
   return pose;
 }
@@ -935,20 +939,14 @@ std::pair<bool, nlohmann::json> cross_the_bridge(bool ramp_passages) {
   NavigationOptions options;
   options.ramp_passages = ramp_passages;
   Navigator nav(ControllerParams{}, options, bridge_graph(), map, {5.5, 1.6});
-  Pose2 pose{0.8, 0.5, 0.0};
   bool across = false;
-  const double dt = 1.0 / 30.0;
-  for (double t = 0; t < 300.0 && !nav.done(); t += dt) {
-    const Twist u = nav.update(pose, t);
-    pose.yaw_rad = wrap_angle_rad(pose.yaw_rad + u.omega_radps * dt);
-    pose.x_m += u.v_mps * std::cos(pose.yaw_rad) * dt;
-    pose.y_m += u.v_mps * std::sin(pose.yaw_rad) * dt;
+  drive(nav, {0.8, 0.5, 0.0}, 300.0, false, [&](const Pose2& pose) {
     const Eigen::Vector2i c = map.cell_of({pose.x_m, pose.y_m});
     if (map.contains(c) && map.ramp_rises(map.index(c)) && map.surface_z_m(map.index(c)) > 0.05 &&
         std::abs(std::sin(pose.yaw_rad)) > std::sin(deg_to_rad(25.0))) {
       across = true;
     }
-  }
+  });
   EXPECT_TRUE(nav.goal_reached()) << nav.end_reason();
   return {across, nav.report()};
 }
