@@ -365,37 +365,8 @@ bool Explorer::second_pass(const Pose2& pose, double t_s) {
 }
 
 void Explorer::next_waypoint(const Eigen::Vector2d& p) {
-  // The farthest path point within the lookahead that a straight drive from here reaches,
-  // taking the points in order (a leg never cuts a corner the path goes round).
-  // A leg also keeps as far from walls as the path does (the path keeps its clearance, a
-  // straight leg across a bend would cut it: a wall's end 0.25 m from the leg is clipped).
-  const auto clearance_at = [&](const Eigen::Vector2d& q) {
-    const Eigen::Vector2i c = map_->cell_of(q);
-    return map_->contains(c) ? double(map_->clearance_m(map_->index(c))) : 0.0;
-  };
-  const auto leg_clearance = [&](const Eigen::Vector2d& b) {
-    const double step = 0.25 * map_->spec().resolution_m;
-    const int n = std::max(1, int(std::ceil((b - p).norm() / step)));
-    double least = std::numeric_limits<double>::infinity();
-    for (int s = 1; s <= n; ++s)
-      least = std::min(least, clearance_at(p + (b - p) * (double(s) / n)));
-    return least;
-  };
-  size_t best = kNone;
-  double along = 0.0;
-  double path_clearance = std::numeric_limits<double>::infinity();
-  for (size_t j = path_next_; j < path_m_.size(); ++j) {
-    if (j > path_next_) along += (path_m_[j] - path_m_[j - 1]).norm();
-    if (along > options_.lookahead_m) break;
-    path_clearance = std::min(path_clearance, clearance_at(path_m_[j]));
-    if (!map_->segment_drivable(p, path_m_[j]) ||
-        (j > path_next_ && leg_clearance(path_m_[j]) + 0.05 < path_clearance)) {
-      if (best == kNone) best = j;  // next to a wall: the next cell of the path as it is
-      break;
-    }
-    best = j;
-  }
-  if (best == kNone) {
+  const size_t best = farthest_leg_point(*map_, p, path_m_, path_next_, options_.lookahead_m);
+  if (best == path_m_.size()) {
     waypoint_m_ = goal_m_;
     path_next_ = path_m_.size();
     return;

@@ -87,17 +87,8 @@ void Navigator::start_leg(const Eigen::Vector2d& p, double t_s) {
 }
 
 void Navigator::next_waypoint(const Eigen::Vector2d& p) {
-  size_t best = passage_.size();
-  double along = 0.0;
-  for (size_t j = passage_next_; j < passage_.size(); ++j) {
-    if (j > passage_next_) along += (passage_[j] - passage_[j - 1]).norm();
-    if (along > options_.lookahead_m) break;
-    if (!level_map_.segment_drivable(p, passage_[j])) {
-      if (best == passage_.size()) best = j;  // the next point of the path as it is
-      break;
-    }
-    best = j;
-  }
+  const size_t best =
+      farthest_leg_point(level_map_, p, passage_, passage_next_, options_.lookahead_m);
   if (best == passage_.size()) {
     waypoint_m_ = target_m_;
     passage_next_ = passage_.size();

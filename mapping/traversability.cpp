@@ -214,6 +214,41 @@ void TraversabilityMap::update_margins() {
   margins_stale_ = false;
 }
 
+double TraversabilityMap::clearance_at(const Eigen::Vector2d& p_m) const {
+  const Eigen::Vector2i c = cell_of(p_m);
+  return contains(c) ? double(clearance_m(index(c))) : 0.0;
+}
+
+double TraversabilityMap::segment_clearance_m(const Eigen::Vector2d& a_m,
+                                              const Eigen::Vector2d& b_m) const {
+  const double step = 0.25 * spec_.resolution_m;
+  const int n = std::max(1, int(std::ceil((b_m - a_m).norm() / step)));
+  double least = std::numeric_limits<double>::infinity();
+  for (int s = 1; s <= n; ++s)
+    least = std::min(least, clearance_at(a_m + (b_m - a_m) * (double(s) / n)));
+  return least;
+}
+
+size_t farthest_leg_point(const TraversabilityMap& map, const Eigen::Vector2d& p_m,
+                          const std::vector<Eigen::Vector2d>& path_m, size_t next,
+                          double lookahead_m) {
+  size_t best = path_m.size();
+  double along = 0.0;
+  double path_clearance = std::numeric_limits<double>::infinity();
+  for (size_t j = next; j < path_m.size(); ++j) {
+    if (j > next) along += (path_m[j] - path_m[j - 1]).norm();
+    if (along > lookahead_m) break;
+    path_clearance = std::min(path_clearance, map.clearance_at(path_m[j]));
+    if (!map.segment_drivable(p_m, path_m[j]) ||
+        (j > next && map.segment_clearance_m(p_m, path_m[j]) + 0.05 < path_clearance)) {
+      if (best == path_m.size()) best = j;
+      break;
+    }
+    best = j;
+  }
+  return best;
+}
+
 void TraversabilityMap::mark_driven(const std::vector<Eigen::Vector3d>& track_m, double radius_m) {
   const auto offsets = cell_disc(radius_m / spec_.resolution_m);
   for (const Eigen::Vector3d& p : track_m) {

@@ -211,6 +211,10 @@ class TraversabilityMap {
   // Distance (m) from cell i's centre to the nearest obstacle or drop cell's centre, up to
   // clearance_cost_m (that value where none is nearer; 0 everywhere when the cost is off).
   float clearance_m(size_t i) const { return clearance_.empty() ? 0.0f : clearance_[i]; }
+  // That clearance at a point (0 outside the map), and the least of it along a straight
+  // segment (sampled every quarter cell, a's own cell left out).
+  double clearance_at(const Eigen::Vector2d& p_m) const;
+  double segment_clearance_m(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const;
   // Per cell 1 where it is a walkable cell beside a drop: with the obstacles, the cells whose
   // margins update_margins() lays down, and what `rescue traversability --drops` shows.
   std::vector<std::uint8_t> drops() const;
@@ -324,5 +328,16 @@ class TraversabilityMap {
   std::vector<float> clearance_;  // with clearance_cost_m > 0, per cell
   bool margins_stale_ = true;
 };
+
+// How a path is followed by straight legs: the index of the farthest of path[next..] within
+// lookahead_m along the path that a straight drive from p reaches (segment_drivable), the
+// points taken in order (a leg never cuts a corner the path goes round), and, where the map
+// keeps a clearance (clearance_cost_m > 0), whose leg keeps within 5 cm as far from obstacles
+// as the path does up to it (a straight leg across a bend cuts the path's clearance: a wall's
+// end 0.25 m from the leg is clipped). Where even path[next] fails, path[next] (the path as
+// it is); path.size() when next is past its end.
+size_t farthest_leg_point(const TraversabilityMap& map, const Eigen::Vector2d& p_m,
+                          const std::vector<Eigen::Vector2d>& path_m, size_t next,
+                          double lookahead_m);
 
 }  // namespace rescue

@@ -421,6 +421,50 @@ TEST(Traversability, ClearanceCostKeepsPathsOffAWallsEnd) {
   EXPECT_FLOAT_EQ(clear.clearance_m(clear.index(clear.cell_of({0.5, 2.5}))), 0.45f);
 }
 
+TEST(Traversability, StraightLegsAlongAPathKeepItsClearance) {
+  // The path from (1, 1) round the wall's end to (3, 1), followed by straight legs from point
+  // to point (farthest_leg_point, 2 m ahead at most), on the map that keeps a clearance and
+  // on the one that does not.
+  const auto legs = [](const TraversabilityMap& map, double& least_leg, double& least_path) {
+    std::vector<std::uint8_t> target(map.spec().cell_count(), 0);
+    target[map.index(map.cell_of({3.0, 1.0}))] = 1;
+    std::vector<Eigen::Vector2d> path;
+    for (const size_t i : map.path_between({map.index(map.cell_of({1.0, 1.0}))}, target))
+      path.push_back(map.centre_of(i));
+    least_leg = least_path = 1e9;
+    for (const Eigen::Vector2d& q : path) least_path = std::min(least_path, map.clearance_at(q));
+    int count = 0;
+    Eigen::Vector2d at = path.front();
+    for (size_t next = 1; next < path.size(); ++count) {
+      const size_t j = farthest_leg_point(map, at, path, next, 2.0);
+      EXPECT_LT(j, path.size());
+      EXPECT_TRUE(map.segment_drivable(at, path[j]));
+      least_leg = std::min(least_leg, map.segment_clearance_m(at, path[j]));
+      at = path[j];
+      next = j + 1;
+    }
+    EXPECT_EQ(farthest_leg_point(map, at, path, path.size(), 2.0), path.size());
+    return count;
+  };
+  const TraversabilityMap shortest = wall_map();
+  TraversabilityParams params;
+  params.clearance_cost_m = 0.45;
+  const CellSpec spec = shortest.spec();
+  std::vector<CellKind> kind(spec.cell_count());
+  for (size_t i = 0; i < kind.size(); ++i) kind[i] = shortest.kind(i);
+  const TraversabilityMap clear(spec, kind, std::vector<float>(spec.cell_count(), 0.0f), params);
+  double leg = 0.0, path = 0.0;
+  const int clear_legs = legs(clear, leg, path);
+  EXPECT_GE(leg + 0.05, path);  // within 5 cm of the path's own clearance
+  EXPECT_GE(leg, 0.35);
+  // Without a clearance to keep (0 everywhere), the legs cut the bend as far as the margins let
+  // them: no more legs than round it with the clearance.
+  const int shortest_legs = legs(shortest, leg, path);
+  EXPECT_EQ(path, 0.0);
+  EXPECT_LE(shortest_legs, clear_legs);
+  EXPECT_GE(shortest_legs, 2);  // the wall's end is in the way of one
+}
+
 TEST(Traversability, TheRampCostSendsPathsRoundARampWhereTheWayRoundIsShort) {
   // Level floor 5 x 3 m, an inclined ramp's cells over x 1.5-3.5, y 1.0-2.0 (level, so only
   // its label counts), and, across the whole width, over x 1.5-3.5 on a second map.
