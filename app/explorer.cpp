@@ -47,7 +47,30 @@ void mark_found_victims(TraversabilityMap& map, const std::vector<Eigen::Vector2
 
 Explorer::Explorer(const ControllerParams& controller, const ExplorationOptions& options,
                    MapSource maps)
-    : controller_(controller), options_(options), maps_(std::move(maps)) {}
+    : controller_(controller), fast_(controller), options_(options), maps_(std::move(maps)) {
+  if (options_.turn_rate_radps > 0.0 && controller_.max_turn_rate_radps > 0.0) {
+    fast_.heading_gain *= options_.turn_rate_radps / controller_.max_turn_rate_radps;
+    fast_.max_turn_rate_radps = options_.turn_rate_radps;
+  }
+}
+
+const ControllerParams& Explorer::turning(const Pose2& pose) const {
+  if (!(options_.turn_rate_radps > 0.0)) return controller_;
+  if (!map_) return fast_;  // the look round at the start, on the floor the robot was put on
+  // Not on a ramp, nor within the chassis' reach of one or of a step: there a skid-steer robot
+  // turning slides (the large arena's bridge: rolled 12 deg at its west ramp's top).
+  const Eigen::Vector2d p(pose.x_m, pose.y_m);
+  const Eigen::Vector2i c = map_->cell_of(p);
+  if (!map_->contains(c) || !walkable(map_->kind(map_->index(c)))) return controller_;
+  const float z = map_->surface_z_m(map_->index(c));
+  const double step = map_->params().max_step_m;
+  const bool uneven = map_->cell_within(p, kFastTurnClearM, [&](size_t i) {
+    const CellKind k = map_->kind(i);
+    return k == CellKind::inclined_ramp ||
+           (walkable(k) && std::abs(map_->surface_z_m(i) - z) > step);
+  });
+  return uneven ? controller_ : fast_;
+}
 
 void Explorer::finish(const std::string& reason) {
   state_ = State::done;
@@ -408,7 +431,7 @@ Twist Explorer::drive_to(const Pose2& pose, const Eigen::Vector2d& target) const
   const Eigen::Vector2d d = target - Eigen::Vector2d(pose.x_m, pose.y_m);
   const double error = wrap_angle_rad(std::atan2(d.y(), d.x()) - pose.yaw_rad);
   Twist twist;
-  twist.omega_radps = RouteFollower::turn_rate(controller_, error);
+  twist.omega_radps = RouteFollower::turn_rate(turning(pose), error);
   const bool on_ramp = map_ && map_->kind_at({pose.x_m, pose.y_m}) == CellKind::inclined_ramp;
   const double in_place_above_deg = on_ramp || options_.turn_in_place_above_deg <= 0.0
                                         ? controller_.turn_in_place_above_deg
@@ -553,7 +576,7 @@ Twist Explorer::command(const Pose2& pose, double t_s, double pitch_rad, double 
         state_ = State::plan;
         break;
       }
-      twist.omega_radps = controller_.max_turn_rate_radps;
+      twist.omega_radps = turning(pose).max_turn_rate_radps;
       break;
     case State::plan:
       look_round_target_ = false;
@@ -629,7 +652,7 @@ Twist Explorer::command(const Pose2& pose, double t_s, double pitch_rad, double 
         until_s_ = t_s + (lead_target_ ? options_.lead_hold_s : options_.look_hold_s);
         break;
       }
-      twist.omega_radps = RouteFollower::turn_rate(controller_, error);
+      twist.omega_radps = RouteFollower::turn_rate(turning(pose), error);
       break;
     }
     case State::hold:

@@ -47,6 +47,12 @@ struct ExplorationOptions {
   // 1-4 at 1800 s): 0.799, 0.865, 0.405 and 0.408 of the floor.
   double turn_in_place_above_deg = 0.0;
   double ramp_speed_mps = 0.12;
+  // The explorer's turns (in place, on the way, and to face a look) up to this yaw rate
+  // command (rad/s), the controller's heading gain raised in step (the same turn, faster), on
+  // level ground with no ramp or step within 0.5 m (elsewhere the controller's); 0: the robot
+  // file's controller (0.8 rad/s for the P3-AT, which its skid turns at about 0.5 rad/s; 1.6
+  // turns it at about 1.0). The navigation and a route keep the controller's.
+  double turn_rate_radps = 0.0;
   double slack_s = 15.0;  // a leg not done in slack_s plus twice its length at speed is stuck
   double backoff_s = 2.0;
   double backoff_speed_mps = 0.1;
@@ -256,6 +262,11 @@ class Explorer {
   bool tilt_source_near(const Eigen::Vector2d& p, double radius_m) const;
 
   ControllerParams controller_;
+  ControllerParams fast_;  // controller_ at options_.turn_rate_radps (turning)
+  // The controller the explorer turns with at `pose`: fast_ on level ground with no ramp or
+  // step within kFastTurnClearM, else controller_.
+  const ControllerParams& turning(const Pose2& pose) const;
+  static constexpr double kFastTurnClearM = 0.5;
   ExplorationOptions options_;
   MapSource maps_;
   LeadSource leads_;

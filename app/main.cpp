@@ -228,6 +228,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   mission_cmd
+      ->add_option("--explore-turn-rate", mission.exploration.turn_rate_radps,
+                   "Exploring, turn at up to this yaw rate command, the heading gain raised in "
+                   "step (rad/s; 0: the robot file's controller; ExplorationOptions)")
+      ->check(CLI::Range(0.0, 5.0))
+      ->capture_default_str();
+  mission_cmd
       ->add_option("--turn-in-place-above", mission.exploration.turn_in_place_above_deg,
                    "Exploring off inclined ramps, turn in place above this heading error (deg; "
                    "0: the robot file's controller; ExplorationOptions)")

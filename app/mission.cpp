@@ -61,6 +61,7 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"look-faced", o.exploration.look_faced_deg},
           {"look-hold", o.exploration.look_hold_s},
           {"turn-in-place-above", o.exploration.turn_in_place_above_deg},
+          {"explore-turn-rate", o.exploration.turn_rate_radps},
           {"path-clearance", o.exploration.path_clearance_m},
           {"ramp-cost", o.exploration.ramp_cost_factor},
           {"fitted-ramp-slopes", t.fitted_ramp_slopes},

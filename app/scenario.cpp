@@ -338,6 +338,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
                "expected degrees from 0 to 90");
     m.exploration.look_hold_s =
         exploration.non_negative_or("look_hold_s", m.exploration.look_hold_s);
+    if (exploration.has("turn_rate")) {
+      m.exploration.turn_rate_radps =
+          exploration.number_or("turn_rate", m.exploration.turn_rate_radps);
+      if (!(m.exploration.turn_rate_radps >= 0.0 && m.exploration.turn_rate_radps <= 5.0)) {
+        exploration.fail("turn_rate", "expected rad/s from 0 to 5 (0: the robot's controller)");
+      }
+    }
     m.exploration.pass_progress_m2 =
         exploration.non_negative_or("pass_progress_m2", m.exploration.pass_progress_m2);
     if (exploration.has("frontier_path_power")) {

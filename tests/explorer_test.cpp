@@ -782,6 +782,29 @@ TEST(Explorer, ArcsAndShortLooksTurnLessInPlaceAndSeeTheRoomAsWell) {
   }
 }
 
+TEST(Explorer, AFasterTurnRateTurnsTheSameTurnsInLessTime) {
+  // turn_rate_radps 1.6 against the controller's 0.8: the look round at the start takes half
+  // as long, the room is explored as well, in less time turning in place (measured 16.4 s
+  // against 40.4 s; the fake world turns as commanded, with no skid).
+  const auto explore = [](double turn_rate) {
+    FakeWorld world;
+    ExplorationOptions options;
+    options.turn_rate_radps = turn_rate;
+    Explorer explorer(ControllerParams{}, options, [&](bool) { return world.map(); });
+    world.run(explorer, 900.0);
+    EXPECT_EQ(explorer.end_reason(), "explored") << explorer.report().dump(2);
+    EXPECT_GE(world.coverage(), 0.95) << explorer.report().dump(2);
+    return explorer.report();
+  };
+  const nlohmann::json shipped = explore(0.0), fast = explore(1.6);
+  const double dt = 1.0 / 30.0;
+  EXPECT_NEAR(shipped["time_by_state_s"]["spin"].get<double>(), 2 * kPi / 0.8, 2 * dt);
+  EXPECT_NEAR(fast["time_by_state_s"]["spin"].get<double>(), 2 * kPi / 1.6, 2 * dt);
+  EXPECT_LT(fast["time_by_motion_s"]["turning_in_place"].get<double>(),
+            0.75 * shipped["time_by_motion_s"]["turning_in_place"].get<double>())
+      << fast.dump(2);
+}
+
 TEST(Explorer, ALookUpARampEndsBackingStraightDownOffItsSlope) {
   // ramp_to_unknown (rising east over x 1.5-2.7 to a 0.36 m top, unknown past x 3), the map
   // fixed. With uphill_goals the robot climbs to

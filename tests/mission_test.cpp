@@ -203,6 +203,7 @@ TEST(Mission, TheReportRecordsTheOptionsItRanWith) {
   EXPECT_EQ(o["frontier-gain-cap"], 40);
   EXPECT_DOUBLE_EQ(o["look-faced"].get<double>(), 10.0);
   EXPECT_DOUBLE_EQ(o["look-hold"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(o["explore-turn-rate"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(o["turn-in-place-above"].get<double>(), 0.0);
   EXPECT_EQ(o["level-ramp-goals"], false);
   EXPECT_EQ(o["uphill-goals"], false);

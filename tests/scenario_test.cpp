@@ -73,7 +73,7 @@ exploration: {level_ramps_are_floor: false, look_at_start: false, frontier_path_
               narrow_to_finish: true, fitted_ramp_slopes: false, goal_ramp_clearance_m: 0.3,
               goals_by_view: false, turn_cost_m: 0.4, ramp_cost: 1.25, unknown_gain: 0.3,
               look_round: true, tour: true, frontier_gain_cap: 60, near_gain_cap: 150, look_faced_deg: 15,
-              look_hold_s: 0.5, turn_in_place_above_deg: 40,
+              look_hold_s: 0.5, turn_in_place_above_deg: 40, turn_rate: 1.6,
               level_ramp_goals: true, uphill_goals: true, pass_progress_m2: 3}
 expect:
   - route_completed == true
@@ -112,6 +112,7 @@ expect:
   EXPECT_DOUBLE_EQ(s.mission.exploration.look_faced_deg, 15.0);
   EXPECT_DOUBLE_EQ(s.mission.exploration.look_hold_s, 0.5);
   EXPECT_DOUBLE_EQ(s.mission.exploration.turn_in_place_above_deg, 40.0);
+  EXPECT_DOUBLE_EQ(s.mission.exploration.turn_rate_radps, 1.6);
   EXPECT_TRUE(s.mission.exploration.frontiers.level_ramp_goals);
   EXPECT_TRUE(s.mission.exploration.frontiers.uphill_goals);
   EXPECT_DOUBLE_EQ(s.mission.exploration.pass_progress_m2, 3.0);
@@ -153,6 +154,8 @@ TEST_F(ScenarioFiles, BadFilesAreRefusedWithTheLineAndField) {
        "exploration.look_faced_deg: expected degrees from 0.5 to 29"},
       {"exploration: {turn_in_place_above_deg: -5}\nexpect: [route_completed == true]\n",
        "exploration.turn_in_place_above_deg: expected degrees from 0 to 90"},
+      {"exploration: {turn_rate: 9}\nexpect: [route_completed == true]\n",
+       "exploration.turn_rate: expected rad/s from 0 to 5 (0: the robot's controller)"},
       {"exploration: {look_at_start: yes please}\nexpect: [route_completed == true]\n",
        "exploration.look_at_start:"},
       {"seed: 1\n", "missing required field 'expect'"},
