@@ -51,7 +51,9 @@ struct ExplorationOptions {
   // command (rad/s), the controller's heading gain raised in step (the same turn, faster), on
   // level ground with no ramp or step within 0.5 m (elsewhere the controller's); 0: the robot
   // file's controller (0.8 rad/s for the P3-AT, which its skid turns at about 0.5 rad/s; 1.6
-  // turns it at about 1.0). The navigation and a route keep the controller's.
+  // turns it at about 1.0). The navigation and a route keep the controller's, and the
+  // targets' turn cost (FrontierParams::turn_cost_m_per_rad) stays as it is. Measured worse in
+  // session 34 (README "Exploration").
   double turn_rate_radps = 0.0;
   double slack_s = 15.0;  // a leg not done in slack_s plus twice its length at speed is stuck
   double backoff_s = 2.0;
