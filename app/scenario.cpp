@@ -326,25 +326,20 @@ Scenario load_scenario(const std::filesystem::path& path) {
         exploration.fail("ramp_cost", "expected a number from 1 to 100");
       }
     }
-    const auto degrees_in = [&](const char* field, double& value, double low, double high,
-                                const char* expected) {
+    const auto number_in = [&](const char* field, double& value, double low, double high,
+                               const char* expected) {
       if (!exploration.has(field)) return;
       value = exploration.number_or(field, value);
       if (!(value >= low && value <= high)) exploration.fail(field, expected);
     };
-    degrees_in("look_faced_deg", m.exploration.look_faced_deg, 0.5, 29.0,
-               "expected degrees from 0.5 to 29");
-    degrees_in("turn_in_place_above_deg", m.exploration.turn_in_place_above_deg, 0.0, 90.0,
-               "expected degrees from 0 to 90");
+    number_in("look_faced_deg", m.exploration.look_faced_deg, 0.5, 29.0,
+              "expected degrees from 0.5 to 29");
+    number_in("turn_in_place_above_deg", m.exploration.turn_in_place_above_deg, 0.0, 90.0,
+              "expected degrees from 0 to 90");
     m.exploration.look_hold_s =
         exploration.non_negative_or("look_hold_s", m.exploration.look_hold_s);
-    if (exploration.has("turn_rate")) {
-      m.exploration.turn_rate_radps =
-          exploration.number_or("turn_rate", m.exploration.turn_rate_radps);
-      if (!(m.exploration.turn_rate_radps >= 0.0 && m.exploration.turn_rate_radps <= 5.0)) {
-        exploration.fail("turn_rate", "expected rad/s from 0 to 5 (0: the robot's controller)");
-      }
-    }
+    number_in("turn_rate", m.exploration.turn_rate_radps, 0.0, 5.0,
+              "expected rad/s from 0 to 5 (0: the robot's controller)");
     m.exploration.pass_progress_m2 =
         exploration.non_negative_or("pass_progress_m2", m.exploration.pass_progress_m2);
     if (exploration.has("frontier_path_power")) {

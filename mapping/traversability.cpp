@@ -235,12 +235,14 @@ size_t farthest_leg_point(const TraversabilityMap& map, const Eigen::Vector2d& p
   size_t best = path_m.size();
   double along = 0.0;
   double path_clearance = std::numeric_limits<double>::infinity();
+  const bool keeps_clearance = map.params().clearance_cost_m > 0.0;  // else 0 everywhere
   for (size_t j = next; j < path_m.size(); ++j) {
     if (j > next) along += (path_m[j] - path_m[j - 1]).norm();
     if (along > lookahead_m) break;
     path_clearance = std::min(path_clearance, map.clearance_at(path_m[j]));
     if (!map.segment_drivable(p_m, path_m[j]) ||
-        (j > next && map.segment_clearance_m(p_m, path_m[j]) + 0.05 < path_clearance)) {
+        (keeps_clearance && j > next &&
+         map.segment_clearance_m(p_m, path_m[j]) + 0.05 < path_clearance)) {
       if (best == path_m.size()) best = j;
       break;
     }

@@ -212,7 +212,7 @@ class TraversabilityMap {
   // clearance_cost_m (that value where none is nearer; 0 everywhere when the cost is off).
   float clearance_m(size_t i) const { return clearance_.empty() ? 0.0f : clearance_[i]; }
   // That clearance at a point (0 outside the map), and the least of it along a straight
-  // segment (sampled every quarter cell, a's own cell left out).
+  // segment (sampled every quarter cell from a quarter cell past a to b).
   double clearance_at(const Eigen::Vector2d& p_m) const;
   double segment_clearance_m(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const;
   // Per cell 1 where it is a walkable cell beside a drop: with the obstacles, the cells whose
