@@ -140,6 +140,10 @@ int main(int argc, char** argv) {
                         mission.topology.traversability.fitted_ramp_slopes,
                         "Ramps' slopes from a plane fitted to their cells (default; "
                         "TraversabilityParams)");
+  mission_cmd->add_flag("--hit-heights,!--no-hit-heights",
+                        mission.topology.traversability.hit_height_surfaces,
+                        "Surfaces at the mean height of the points in their voxel, not the "
+                        "voxel's centre (default; TraversabilityParams)");
   mission_cmd->add_flag("--level-ramps-are-floor,!--no-level-ramps-are-floor",
                         mission.topology.traversability.level_ramps_are_floor,
                         "Ramp cells on level ground at the floor's height are floor (default; "
@@ -578,6 +582,10 @@ int main(int argc, char** argv) {
       "--fitted-ramp-slopes,!--no-fitted-ramp-slopes", trav_options.params.fitted_ramp_slopes,
       "Ramps' slopes from a plane fitted to their cells (default: as the run had it; "
       "TraversabilityParams)");
+  CLI::Option* trav_hit_heights = trav_cmd->add_flag(
+      "--hit-heights,!--no-hit-heights", trav_options.params.hit_height_surfaces,
+      "Surfaces at the mean height of the points in their voxel (default: as the run had it; "
+      "TraversabilityParams)");
   CLI::Option* trav_level = trav_cmd->add_flag(
       "--level-ramps-are-floor,!--no-level-ramps-are-floor",
       trav_options.params.level_ramps_are_floor,
@@ -731,6 +739,7 @@ int main(int argc, char** argv) {
       trav_options.with_victims = !trav_no_victims;
       trav_options.fitted_ramp_slopes_given = trav_fitted->count() > 0;
       trav_options.level_ramps_given = trav_level->count() > 0;
+      trav_options.hit_heights_given = trav_hit_heights->count() > 0;
       trav_options.robot_radius_given = trav_radius->count() > 0;
       if (trav_level_goals_flag->count() > 0) trav_options.level_ramp_goals = trav_level_goals;
       if (trav_uphill_goals_flag->count() > 0) trav_options.uphill_goals = trav_uphill_goals;

@@ -66,6 +66,7 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"ramp-cost", o.exploration.ramp_cost_factor},
           {"fitted-ramp-slopes", t.fitted_ramp_slopes},
           {"level-ramps-are-floor", t.level_ramps_are_floor},
+          {"hit-heights", t.hit_height_surfaces},
           {"look-at-start", o.exploration.frontiers.assumed_is_frontier},
           {"goals-by-view", o.exploration.frontiers.goals_by_view},
           {"turn-cost", o.exploration.frontiers.turn_cost_m_per_rad},

@@ -299,6 +299,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     t.fitted_ramp_slopes = exploration.boolean_or("fitted_ramp_slopes", t.fitted_ramp_slopes);
     t.level_ramps_are_floor =
         exploration.boolean_or("level_ramps_are_floor", t.level_ramps_are_floor);
+    t.hit_height_surfaces = exploration.boolean_or("hit_heights", t.hit_height_surfaces);
     FrontierParams& f = m.exploration.frontiers;
     f.assumed_is_frontier = exploration.boolean_or("look_at_start", f.assumed_is_frontier);
     f.goals_by_view = exploration.boolean_or("goals_by_view", f.goals_by_view);

@@ -109,6 +109,8 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
       if (!options.robot_radius_given)
         params.robot_radius_m = field("robot-radius", false).get<double>();
       exploration.path_clearance_m = field("path-clearance", false).get<double>();
+      if (!options.hit_heights_given && o.contains("hit-heights"))
+        params.hit_height_surfaces = field("hit-heights", true).get<bool>();
       // Reports before session 28 had no ramp cost: their runs counted ramps as the floor.
       exploration.ramp_cost_factor =
           o.contains("ramp-cost") ? field("ramp-cost", false).get<double>() : 1.0;
@@ -235,11 +237,11 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
   std::printf("region: %.1f m^2 free, %.1f m^2 of it reached; %zu victims marked\n",
               cell_m2 * double(free_cells), cell_m2 * double(reached), victims.size());
   std::printf(
-      "rules: %s but as given: fitted ramp slopes %s, level ramps are floor %s, robot radius "
-      "%.2f m, path clearance %.2f m, ramp cost %.2f\n",
+      "rules: %s but as given: fitted ramp slopes %s, level ramps are floor %s, hit heights %s, "
+      "robot radius %.2f m, path clearance %.2f m, ramp cost %.2f\n",
       rules.c_str(), params.fitted_ramp_slopes ? "on" : "off",
-      params.level_ramps_are_floor ? "on" : "off", params.robot_radius_m,
-      exploration.path_clearance_m, exploration.ramp_cost_factor);
+      params.level_ramps_are_floor ? "on" : "off", params.hit_height_surfaces ? "on" : "off",
+      params.robot_radius_m, exploration.path_clearance_m, exploration.ramp_cost_factor);
   if (options.level_ramp_goals) exploration.frontiers.level_ramp_goals = *options.level_ramp_goals;
   if (options.uphill_goals) exploration.frontiers.uphill_goals = *options.uphill_goals;
   if (options.frontiers) print_frontiers(map, from, c0, c1, exploration.frontiers);

@@ -23,9 +23,12 @@ struct TraversabilityCommandOptions {
   TraversabilityParams params;  // the explorer's rules are set on top (level wheels, ramp sides)
   // Which of params' rules the command line gave; the others are the run's own, from the
   // report's `options` (fitted-ramp-slopes, level-ramps-are-floor, robot-radius,
-  // path-clearance, and ramp-cost: 1 where a report written before session 28 has none), or
+  // path-clearance, ramp-cost: 1 where a report written before session 28 has none, and
+  // hit-heights: on where one written before session 35 has none, its grid file has no
+  // heights then and its surfaces are the voxels' centres either way), or
   // params' when the report has no `options` (one written before session 24).
   bool fitted_ramp_slopes_given = false, level_ramps_given = false, robot_radius_given = false;
+  bool hit_heights_given = false;
   bool with_victims = true;  // the found victims (report.json) as the explorer's obstacles
   // Every walkable cell's surface height as its digit, free or blocked, reached or not (what
   // the margins and the reach hide: a ramp's layers, a step the map holds).

@@ -20,7 +20,9 @@ float logodds(double p) {
 }
 
 constexpr char kMagic[12] = {'R', 'E', 'S', 'C', 'U', 'E', 'G', 'R', 'I', 'D', '1', '\n'};
-constexpr size_t kBytesPerVoxel = sizeof(float) + sizeof(std::uint32_t);
+constexpr size_t kBytesPerVoxel =
+    sizeof(float) + sizeof(std::uint32_t) + sizeof(float) + sizeof(std::uint16_t);
+constexpr std::uint32_t kGridVersion = 2;  // 1: no hit heights
 
 std::string megabytes(size_t bytes) {
   std::ostringstream s;
@@ -79,6 +81,8 @@ OccupancyGrid::OccupancyGrid(const GridSpec& spec, const OccupancyParams& params
   threshold_lo_ = logodds(params.threshold);
   log_odds_.assign(spec.voxel_count(), std::numeric_limits<float>::quiet_NaN());
   stamps_.assign(spec.voxel_count(), 0);
+  hit_z_.assign(spec.voxel_count(), std::numeric_limits<float>::quiet_NaN());
+  hit_count_.assign(spec.voxel_count(), 0);
 }
 
 GridSpec OccupancyGrid::spec_for_box(const Eigen::Vector3d& min_m, const Eigen::Vector3d& max_m,
@@ -307,9 +311,14 @@ InsertStats OccupancyGrid::finish_frame(InsertStats stats) {
     const float lo = std::isnan(log_odds_[i]) ? 0.0f : log_odds_[i];
     log_odds_[i] = std::max(lo + miss_lo_, min_lo_);
   }
-  for (std::uint32_t i : endpoints_) {
+  for (size_t e = 0; e < endpoints_.size(); ++e) {
+    const std::uint32_t i = endpoints_[e];
     const float lo = std::isnan(log_odds_[i]) ? 0.0f : log_odds_[i];
     log_odds_[i] = std::min(lo + hit_lo_, max_lo_);
+    // The running mean of the frames' first points' heights in the voxel (voxel units).
+    const float z = std::clamp(endpoint_points_[e].z() - float(endpoint_keys_[e].z()), 0.0f, 1.0f);
+    if (hit_count_[i] < kMaxHitCount) ++hit_count_[i];
+    hit_z_[i] = hit_count_[i] == 1 ? z : hit_z_[i] + (z - hit_z_[i]) / float(hit_count_[i]);
   }
   stats.endpoint_voxels = endpoints_.size();
   stats.free_voxels = free_.size();
@@ -448,7 +457,7 @@ void OccupancyGrid::save(const std::filesystem::path& path) const {
     const auto* p = static_cast<const std::byte*>(data);
     bytes.insert(bytes.end(), p, p + size);
   };
-  const std::uint32_t version = 1;
+  const std::uint32_t version = kGridVersion;
   put(kMagic, sizeof kMagic);
   put(&version, sizeof version);
   put(spec_.origin_m.data(), 3 * sizeof(double));
@@ -459,8 +468,11 @@ void OccupancyGrid::save(const std::filesystem::path& path) const {
   put(probabilities, sizeof probabilities);
   put(&frames_, sizeof frames_);
   put(log_odds_.data(), log_odds_.size() * sizeof(float));
-  const std::uint64_t checksum =
-      fnv1a(kFnvOffset, log_odds_.data(), log_odds_.size() * sizeof(float));
+  put(hit_z_.data(), hit_z_.size() * sizeof(float));
+  put(hit_count_.data(), hit_count_.size() * sizeof(std::uint16_t));
+  std::uint64_t checksum = fnv1a(kFnvOffset, log_odds_.data(), log_odds_.size() * sizeof(float));
+  checksum = fnv1a(checksum, hit_z_.data(), hit_z_.size() * sizeof(float));
+  checksum = fnv1a(checksum, hit_count_.data(), hit_count_.size() * sizeof(std::uint16_t));
   put(&checksum, sizeof checksum);
   write_file_atomic(path, bytes);
 }
@@ -481,7 +493,10 @@ OccupancyGrid OccupancyGrid::load(const std::filesystem::path& path, size_t memo
     throw fail("not a rescue occupancy grid (bad magic bytes)");
   }
   in.read(reinterpret_cast<char*>(&version), sizeof version);
-  if (!in || version != 1) throw fail("unsupported grid version " + std::to_string(version));
+  if (!in || (version != 1 && version != kGridVersion)) {
+    throw fail("unsupported grid version " + std::to_string(version) + " (expected 1 or " +
+               std::to_string(kGridVersion) + ")");
+  }
   in.read(reinterpret_cast<char*>(spec.origin_m.data()), 3 * sizeof(double));
   in.read(reinterpret_cast<char*>(&spec.resolution_m), sizeof(double));
   in.read(reinterpret_cast<char*>(spec.dims.data()), 3 * sizeof(std::int32_t));
@@ -499,12 +514,30 @@ OccupancyGrid OccupancyGrid::load(const std::filesystem::path& path, size_t memo
   }();
   in.read(reinterpret_cast<char*>(grid.log_odds_.data()),
           std::streamsize(grid.log_odds_.size() * sizeof(float)));
+  std::uint64_t expected =
+      fnv1a(kFnvOffset, grid.log_odds_.data(), grid.log_odds_.size() * sizeof(float));
+  if (version >= 2) {  // version 1 files have no hit heights: every voxel reads as never hit
+    in.read(reinterpret_cast<char*>(grid.hit_z_.data()),
+            std::streamsize(grid.hit_z_.size() * sizeof(float)));
+    in.read(reinterpret_cast<char*>(grid.hit_count_.data()),
+            std::streamsize(grid.hit_count_.size() * sizeof(std::uint16_t)));
+    expected = fnv1a(expected, grid.hit_z_.data(), grid.hit_z_.size() * sizeof(float));
+    expected =
+        fnv1a(expected, grid.hit_count_.data(), grid.hit_count_.size() * sizeof(std::uint16_t));
+  }
   std::uint64_t checksum = 0;
   in.read(reinterpret_cast<char*>(&checksum), sizeof checksum);
   if (!in) throw fail("truncated grid data (the file ends before its voxels do)");
   if (in.peek() != std::char_traits<char>::eof()) throw fail("trailing bytes after the grid");
-  if (checksum != fnv1a(kFnvOffset, grid.log_odds_.data(), grid.log_odds_.size() * sizeof(float))) {
-    throw fail("checksum mismatch (the file is damaged)");
+  if (checksum != expected) throw fail("checksum mismatch (the file is damaged)");
+  for (size_t i = 0; i < grid.hit_z_.size(); ++i) {
+    // A height outside its voxel, or one with no hit counted, cannot come from save().
+    const float z = grid.hit_z_[i];
+    if ((grid.hit_count_[i] == 0) != std::isnan(z) || (!std::isnan(z) && !(z >= 0 && z <= 1))) {
+      throw fail("voxel " + std::to_string(i) + ": hit height " + std::to_string(z) + " with " +
+                 std::to_string(grid.hit_count_[i]) +
+                 " hits (expected a height in [0, 1] voxels with hits, NaN without)");
+    }
   }
   grid.frames_ = frames;
   return grid;

@@ -94,7 +94,8 @@ struct VoxelCounts {
 class OccupancyGrid {
  public:
   // Allocates the grid; throws GridError naming the sizes if it needs more than
-  // memory_budget_bytes (the log-odds and stamp arrays: 8 bytes per voxel).
+  // memory_budget_bytes (the log-odds, stamp, hit height and hit count arrays: 14 bytes per
+  // voxel).
   OccupancyGrid(const GridSpec& spec, const OccupancyParams& params,
                 size_t memory_budget_bytes = size_t(1) << 30);
 
@@ -129,6 +130,16 @@ class OccupancyGrid {
   VoxelState state(const Eigen::Vector3i& key) const { return state(index(key)); }
   // Log-odds of a voxel; NaN while unknown.
   float log_odds(size_t index) const { return log_odds_[index]; }
+  // The mean height (world frame, m) of the points that fell in a voxel, one per frame (the
+  // frame's first point in it); NaN for a voxel no point fell in. Where in its layer a surface
+  // lies: a platform 1 cm under a layer's top reads 1 cm under it, not at the voxel's centre.
+  double hit_height_m(size_t index) const {
+    return spec_.origin_m.z() +
+           spec_.resolution_m * (double(key_of_index(index).z()) + double(hit_z_[index]));
+  }
+  // How many frames' points hit_height_m averages (saturates at kMaxHitCount).
+  std::uint16_t hit_count(size_t index) const { return hit_count_[index]; }
+  static constexpr std::uint16_t kMaxHitCount = 65535;
   VoxelCounts counts() const;
   std::int64_t frames_inserted() const { return frames_; }
 
@@ -181,6 +192,8 @@ class OccupancyGrid {
   float hit_lo_, miss_lo_, min_lo_, max_lo_, threshold_lo_;
   std::vector<float> log_odds_;        // NaN = unknown
   std::vector<std::uint32_t> stamps_;  // see kStampStep
+  std::vector<float> hit_z_;           // the hits' mean height above the voxel's bottom, voxels
+  std::vector<std::uint16_t> hit_count_;
   std::uint32_t frame_stamp_ = 0;
   std::int64_t frames_ = 0;
   std::vector<std::uint32_t> endpoints_, free_;  // this frame's unique voxels (indices)

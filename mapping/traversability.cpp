@@ -330,7 +330,13 @@ TraversabilityMap TraversabilityMap::from_maps(const OccupancyGrid& grid,
   std::vector<float> surface(spec.cell_count(), 0.0f);
   std::vector<CellKind> walk(spec.cell_count(), CellKind::unknown);  // the surface's own kind
   std::vector<std::uint8_t> band(spec.cell_count(), 0), wall(spec.cell_count(), 0);
+  std::vector<int> layer_of(spec.cell_count(), -1);  // the surface's voxel layer
   const auto z_of = [&](int k) { return g.origin_m.z() + g.resolution_m * (k + 0.5); };
+  // A surface's height in voxel (x, y, k): where its points lie, or the voxel's centre.
+  const auto surface_in = [&](int x, int y, int k) {
+    const size_t i = grid.index({x, y, k});
+    return params.hit_height_surfaces && grid.hit_count(i) > 0 ? grid.hit_height_m(i) : z_of(k);
+  };
   for (int y = 0; y < g.dims.y(); ++y) {
     for (int x = 0; x < g.dims.x(); ++x) {
       const size_t cell = size_t(y) * g.dims.x() + x;
@@ -356,15 +362,15 @@ TraversabilityMap TraversabilityMap::from_maps(const OccupancyGrid& grid,
         kind[cell] = any_occupied ? CellKind::obstacle : CellKind::unknown;
         continue;
       }
-      const double surface_z = z_of(top);
-      surface[cell] = float(surface_z);
+      surface[cell] = float(surface_in(x, y, top));
+      layer_of[cell] = top;
       const std::uint8_t c = voxel_classes[grid.index({x, y, top})];
       kind[cell] = c == std::uint8_t(SegClass::floor)           ? CellKind::floor
                    : c == std::uint8_t(SegClass::inclined_ramp) ? CellKind::inclined_ramp
                                                                 : CellKind::flat_ramp;
       walk[cell] = kind[cell];
       // Anything occupied above the surface within the robot's height is an obstacle.
-      for (int k = top + 1; k < g.dims.z() && z_of(k) <= surface_z + params.clearance_m; ++k) {
+      for (int k = top + 1; k < g.dims.z() && z_of(k) <= z_of(top) + params.clearance_m; ++k) {
         const size_t i = grid.index({x, y, k});
         band[cell] += grid.state(i) == VoxelState::occupied;
         wall[cell] |= grid.state(i) == VoxelState::occupied &&
@@ -393,8 +399,7 @@ TraversabilityMap TraversabilityMap::from_maps(const OccupancyGrid& grid,
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const size_t n = size_t(y + dy) * g.dims.x() + size_t(x + dx);
-          if ((dx || dy) && walk[n] != CellKind::unknown &&
-              std::abs(surface[n] - z_of(layer)) < 0.5 * g.resolution_m) {
+          if ((dx || dy) && walk[n] != CellKind::unknown && layer_of[n] == layer) {
             ++flush;
             ++votes[int(walk[n]) - int(CellKind::floor)];
           }
@@ -403,7 +408,7 @@ TraversabilityMap TraversabilityMap::from_maps(const OccupancyGrid& grid,
       if (flush < 6) continue;
       const int best = int(std::max_element(votes, votes + 3) - votes);
       filtered[cell] = CellKind(int(CellKind::floor) + best);
-      surface[cell] = float(z_of(layer));
+      surface[cell] = float(surface_in(x, y, layer));
     }
   }
   for (int y = 0; y < g.dims.y(); ++y) {

@@ -86,6 +86,14 @@ struct TraversabilityParams {
   // a path along its half-ramp ridge slid the robot 0.3 m its odometry did not see, and the
   // doorway, mapped that far off, closed behind it).
   double ramp_cost_factor = 1.0;
+  // A cell's surface height is the mean height of the points seen in its top walkable voxel
+  // (OccupancyGrid::hit_height_m), not the voxel's centre: a surface's height within its
+  // layer. The large arena's corridor bridge platform (0.339 m) lies 1.1 cm under the voxel
+  // boundary at 0.35 m, so depth noise put some of its columns' tops in the layer above: at
+  // voxel centres its cells read 0.3 and 0.4 m, the platform (labelled ramp) "rose" across the
+  // corridor, and only moves north or south were allowed on it (no way across the bridge in
+  // half the explorations). Off (`--no-hit-heights`): voxel centres, as before session 35.
+  bool hit_height_surfaces = true;
 };
 
 // Cells of `resolution_m` over x, y from `origin_m` (world frame, corner of cell 0).

@@ -1,11 +1,15 @@
 // The occupancy grid: exact ray traversal, the frame update, files, and bad input.
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "engine/hash.hpp"
 #include "mapping/depth_row.hpp"
 #include "mapping/occupancy_grid.hpp"
 
@@ -293,6 +297,90 @@ TEST(OccupancyGrid, SaveLoadRoundTripsAndBadFilesAreRefused) {
   }
   EXPECT_THROW(OccupancyGrid::load(dir / "g.grid"), GridError);
   EXPECT_THROW(OccupancyGrid::load(dir / "missing.grid"), GridError);
+  std::filesystem::remove_all(dir);
+}
+
+// Each voxel keeps the mean height of the points that fell in it (one per frame): a surface's
+// height within its layer. A platform top at 0.339 m lies in the 0.25-0.35 m voxel, centre 0.3.
+TEST(OccupancyGrid, AVoxelKeepsTheMeanHeightOfItsPoints) {
+  OccupancyGrid grid(room_spec(), OccupancyParams{});
+  InsertParams params;
+  params.surface_margin_m = 0.0;
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0.0f, 0.004f);
+  double sum = 0.0;
+  const int frames = 40;
+  for (int f = 0; f < frames; ++f) {
+    const float z = 0.339f + std::clamp(noise(rng), -0.008f, 0.008f);
+    sum += z;
+    grid.insert_points({{1.05f, 1.05f, z}}, {1.05, 1.05, 1.0}, params);
+  }
+  const size_t v = grid.index(grid.key_of({1.05, 1.05, 0.339}));
+  ASSERT_EQ(grid.state(v), VoxelState::occupied);
+  EXPECT_NEAR(grid.centre_of(grid.key_of({1.05, 1.05, 0.339})).z(), 0.3, 1e-9);
+  EXPECT_EQ(grid.hit_count(v), frames);
+  EXPECT_NEAR(grid.hit_height_m(v), sum / frames, 1e-5);
+  // A voxel the rays only crossed (free) or never reached has no height.
+  const size_t above = grid.index(grid.key_of({1.05, 1.05, 0.7}));
+  EXPECT_EQ(grid.state(above), VoxelState::free);
+  EXPECT_EQ(grid.hit_count(above), 0);
+  EXPECT_TRUE(std::isnan(grid.hit_height_m(above)));
+  EXPECT_EQ(grid.hit_count(grid.index(grid.key_of({2.05, 2.05, 0.339}))), 0);
+}
+
+// The grid file's version 2 carries the hit heights; version 1 files (no heights) still load,
+// every voxel as never hit. A height outside its voxel is refused even with a matching
+// checksum.
+TEST(OccupancyGrid, TheGridFileKeepsTheHitHeightsAndVersionOneFilesStillLoad) {
+  OccupancyGrid grid(room_spec(), OccupancyParams{});
+  grid.insert_points({{1.05f, 0.05f, 0.95f}, {2.05f, 0.5f, 0.52f}}, {0.05, 0.05, 0.95},
+                     InsertParams{});
+  const auto dir = std::filesystem::temp_directory_path() / "rescue_grid_heights_test";
+  std::filesystem::create_directories(dir);
+  grid.save(dir / "g.grid");
+  const OccupancyGrid loaded = OccupancyGrid::load(dir / "g.grid");
+  size_t with_heights = 0;
+  for (size_t i = 0; i < grid.spec().voxel_count(); ++i) {
+    ASSERT_EQ(loaded.hit_count(i), grid.hit_count(i));
+    if (grid.hit_count(i) > 0) {
+      ++with_heights;
+      ASSERT_EQ(loaded.hit_height_m(i), grid.hit_height_m(i));
+    }
+  }
+  EXPECT_EQ(with_heights, 2u);
+  // Version 1: the same header and log-odds, no heights, the log-odds' checksum.
+  std::ifstream in(dir / "g.grid", std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t voxels = grid.spec().voxel_count();
+  const size_t header = 12 + 4 + 24 + 8 + 12 + 40 + 8;
+  ASSERT_EQ(bytes.size(), header + voxels * (4 + 4 + 2) + 8);
+  std::vector<char> v1(bytes.begin(), bytes.begin() + std::ptrdiff_t(header + 4 * voxels));
+  const std::uint32_t one = 1;
+  std::memcpy(v1.data() + 12, &one, 4);
+  const std::uint64_t sum = fnv1a(kFnvOffset, v1.data() + header, 4 * voxels);
+  v1.insert(v1.end(), reinterpret_cast<const char*>(&sum), reinterpret_cast<const char*>(&sum) + 8);
+  std::ofstream(dir / "v1.grid", std::ios::binary).write(v1.data(), std::streamsize(v1.size()));
+  const OccupancyGrid old = OccupancyGrid::load(dir / "v1.grid");
+  for (size_t i = 0; i < voxels; ++i) {
+    ASSERT_EQ(old.state(i), grid.state(i));
+    ASSERT_EQ(old.hit_count(i), 0);
+  }
+  // A height of 2 voxels, the checksum made to match.
+  std::vector<char> bad(bytes.begin(), bytes.end() - 8);
+  size_t hit = 0;
+  while (grid.hit_count(hit) == 0) ++hit;
+  const float two = 2.0f;
+  std::memcpy(bad.data() + header + 4 * voxels + 4 * hit, &two, 4);
+  std::uint64_t bad_sum = fnv1a(kFnvOffset, bad.data() + header, bad.size() - header);
+  bad.insert(bad.end(), reinterpret_cast<const char*>(&bad_sum),
+             reinterpret_cast<const char*>(&bad_sum) + 8);
+  std::ofstream(dir / "bad.grid", std::ios::binary).write(bad.data(), std::streamsize(bad.size()));
+  try {
+    OccupancyGrid::load(dir / "bad.grid");
+    FAIL() << "loaded a height outside its voxel";
+  } catch (const GridError& e) {
+    EXPECT_NE(std::string(e.what()).find("hit height 2"), std::string::npos) << e.what();
+  }
   std::filesystem::remove_all(dir);
 }
 

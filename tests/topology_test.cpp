@@ -687,6 +687,52 @@ TEST(Traversability, ACrackOfOneCellBetweenTwoSurfacesIsFilled) {
   EXPECT_LT(map.shortest_path_m({1.5, 1.0}, {2.5, 1.0}), 0.0);
 }
 
+// The large arena's corridor bridge: its platform's top (0.339 m) lies 1.1 cm under the voxel
+// boundary at 0.35 m, so with depth noise some columns' top voxel is the layer above (here the
+// platform's north half, whose points read 0.352 m, against 0.334 m on its south half), and the
+// network labels the platform inclined ramp. At voxel centres its cells read 0.3 and 0.4 m:
+// every 7 x 7 window near the split spans two layers, the "ramp" rises across the platform, and
+// along it only moves north or south are allowed (no way along the bridge). At the mean height
+// of each voxel's points the platform is level (within 2 cm), and a path runs along it.
+TEST(Traversability, APlatformSplitAcrossAVoxelBoundaryIsLevelAtItsPointsHeights) {
+  const GridSpec spec =
+      OccupancyGrid::spec_for_box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(4, 3, 1.0), 0.1, 0.0);
+  OccupancyGrid grid(spec, OccupancyParams{});
+  std::vector<std::uint8_t> classes(spec.voxel_count(), kSegIgnore);
+  InsertParams insert;
+  insert.max_range_m = 10.0;
+  insert.surface_margin_m = 0.0;
+  for (int y = 0; y < spec.dims.y(); ++y) {
+    for (int x = 0; x < spec.dims.x(); ++x) {
+      const Eigen::Vector3d c = grid.centre_of({x, y, 0});
+      const bool platform = c.x() > 0.5 && c.x() < 3.5 && c.y() > 0.9 && c.y() < 2.1;
+      const double z = !platform ? 0.0 : c.y() < 1.5 ? 0.334 : 0.352;
+      const Eigen::Vector3f p(float(c.x()), float(c.y()), float(z));
+      for (int k = 0; k < 3; ++k)
+        grid.insert_points({p}, Eigen::Vector3d(c.x(), c.y(), 0.9), insert);
+      classes[grid.index(grid.key_of(p.cast<double>()))] =
+          std::uint8_t(platform ? SegClass::inclined_ramp : SegClass::floor);
+    }
+  }
+  TraversabilityParams params;  // the explorer's rules (explorer_traversability)
+  params.level_wheels_on_paths = true;
+  params.ramp_sides_are_drops = true;
+  const Eigen::Vector2d west(1.0, 1.5), east(3.0, 1.5);  // the margins' free strip
+  params.hit_height_surfaces = false;
+  const TraversabilityMap centres = TraversabilityMap::from_maps(grid, classes, params);
+  EXPECT_NEAR(centres.surface_z_m(centres.index(centres.cell_of({2.0, 1.2}))), 0.3, 1e-6);
+  EXPECT_NEAR(centres.surface_z_m(centres.index(centres.cell_of({2.0, 1.8}))), 0.4, 1e-6);
+  EXPECT_LT(centres.shortest_path_m(west, east), 0.0);
+  params.hit_height_surfaces = true;
+  const TraversabilityMap points = TraversabilityMap::from_maps(grid, classes, params);
+  EXPECT_NEAR(points.surface_z_m(points.index(points.cell_of({2.0, 1.2}))), 0.334, 1e-3);
+  EXPECT_NEAR(points.surface_z_m(points.index(points.cell_of({2.0, 1.8}))), 0.352, 1e-3);
+  EXPECT_EQ(points.kind_at({2.0, 1.5}), CellKind::inclined_ramp);
+  EXPECT_NEAR(points.shortest_path_m(west, east), 2.0, 0.05);
+  // Off the platform's edges is a drop either way.
+  EXPECT_LT(points.shortest_path_m({2.0, 1.5}, {2.0, 0.3}), 0.0);
+}
+
 // A ramp as the metric map draws it: voxel layers 0.1 m apart whose edges run a cell or two
 // ragged across it. Paths that keep the wheels level run up a ramp along its slope only; the
 // slope read off two cells 3 either way (the default) turns 45 degrees where one sits across a
@@ -1121,11 +1167,12 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
     const std::string text = ::testing::internal::GetCapturedStdout();
     return std::make_pair(status, text.substr(text.rfind("rules:")));
   };
+  // No ramp-cost or hit-heights in the report (one written before them): 1, and on.
   EXPECT_EQ(rules(options),
             std::make_pair(0, std::string("rules: the run's own (report.json options) but as "
                                           "given: fitted ramp slopes on, level ramps are floor "
-                                          "off, robot radius 0.28 m, path clearance 0.30 m, "
-                                          "ramp cost 1.00\n")));  // no ramp-cost: before it
+                                          "off, hit heights on, robot radius 0.28 m, path "
+                                          "clearance 0.30 m, ramp cost 1.00\n")));
   TraversabilityCommandOptions given = options;
   given.params.level_ramps_are_floor = true;
   given.level_ramps_given = true;
@@ -1133,8 +1180,9 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
   std::ofstream(dir / "report.json")
       << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
          R"( "level-ramps-are-floor": false, "robot-radius": 0.28, "path-clearance": 0.3,)"
-         R"( "ramp-cost": 1.5}})";
+         R"( "ramp-cost": 1.5, "hit-heights": false}})";
   EXPECT_NE(rules(options).second.find("ramp cost 1.50"), std::string::npos);
+  EXPECT_NE(rules(options).second.find("hit heights off"), std::string::npos);
   // A field of the wrong type is named.
   std::ofstream(dir / "report.json")
       << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
