@@ -112,19 +112,19 @@ TEST(Topology, DijkstraEqualsFloydWarshall) {
   }
 }
 
-// A 6 x 5 m grid at 0.1 m with hand-placed surfaces: the floor everywhere, an inclined ramp
-// rising along +x over x 2.0-3.2 (y 0.9-2.1), a 2.4 m flat ramp (x 3.2-5.6, y 0.9-2.1) at its
-// top, and a 1.2 m flat ramp (x 1.0-2.2, y 3.2-4.2). The floor strips beside the raised
-// surfaces are wider than the robot with its clearance from their edges.
+// A grid at 0.1 m over x, y in [0, size] and z in [0, 1] m with one point per column, inserted
+// three times from 0.9 m straight above it: `surface(column centre, z, cls)` sets the point's
+// height and the class of its voxel, or returns false for a column left unseen.
 struct HandScene {
   OccupancyGrid grid;
   std::vector<std::uint8_t> classes;
 };
 
-// Seen up to x = seen_to_x_m (m), unknown past it.
-HandScene hand_scene(double seen_to_x_m = std::numeric_limits<double>::infinity()) {
-  const GridSpec spec =
-      OccupancyGrid::spec_for_box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(6, 5, 1.0), 0.1, 0.0);
+HandScene columns_scene(
+    const Eigen::Vector2d& size_m,
+    const std::function<bool(const Eigen::Vector3d&, double&, SegClass&)>& surface) {
+  const GridSpec spec = OccupancyGrid::spec_for_box(
+      Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(size_m.x(), size_m.y(), 1.0), 0.1, 0.0);
   HandScene s{OccupancyGrid(spec, OccupancyParams{}),
               std::vector<std::uint8_t>(spec.voxel_count(), kSegIgnore)};
   InsertParams params;
@@ -133,15 +133,9 @@ HandScene hand_scene(double seen_to_x_m = std::numeric_limits<double>::infinity(
   for (int y = 0; y < spec.dims.y(); ++y) {
     for (int x = 0; x < spec.dims.x(); ++x) {
       const Eigen::Vector3d c = s.grid.centre_of({x, y, 0});
-      if (c.x() > seen_to_x_m) continue;
       double z = 0.0;
       SegClass cls = SegClass::floor;
-      const bool band = c.y() > 0.9 && c.y() < 2.1;
-      if (band && c.x() > 2.0 && c.x() < 3.2)
-        z = 0.3 * (c.x() - 2.0) / 1.2, cls = SegClass::inclined_ramp;
-      if (band && c.x() > 3.2 && c.x() < 5.6) z = 0.3, cls = SegClass::flat_ramp;
-      if (c.x() > 1.0 && c.x() < 2.2 && c.y() > 3.2 && c.y() < 4.2)
-        z = 0.3, cls = SegClass::flat_ramp;
+      if (!surface(c, z, cls)) continue;
       const Eigen::Vector3f p(float(c.x()), float(c.y()), float(z));
       for (int k = 0; k < 3; ++k)
         s.grid.insert_points({p}, Eigen::Vector3d(c.x(), c.y(), 0.9), params);
@@ -149,6 +143,24 @@ HandScene hand_scene(double seen_to_x_m = std::numeric_limits<double>::infinity(
     }
   }
   return s;
+}
+
+// A 6 x 5 m scene with hand-placed surfaces: the floor everywhere, an inclined ramp rising
+// along +x over x 2.0-3.2 (y 0.9-2.1), a 2.4 m flat ramp (x 3.2-5.6, y 0.9-2.1) at its top, and
+// a 1.2 m flat ramp (x 1.0-2.2, y 3.2-4.2). The floor strips beside the raised surfaces are
+// wider than the robot with its clearance from their edges. Seen up to x = seen_to_x_m (m),
+// unknown past it.
+HandScene hand_scene(double seen_to_x_m = std::numeric_limits<double>::infinity()) {
+  return columns_scene({6, 5}, [&](const Eigen::Vector3d& c, double& z, SegClass& cls) {
+    if (c.x() > seen_to_x_m) return false;
+    const bool band = c.y() > 0.9 && c.y() < 2.1;
+    if (band && c.x() > 2.0 && c.x() < 3.2)
+      z = 0.3 * (c.x() - 2.0) / 1.2, cls = SegClass::inclined_ramp;
+    if (band && c.x() > 3.2 && c.x() < 5.6) z = 0.3, cls = SegClass::flat_ramp;
+    if (c.x() > 1.0 && c.x() < 2.2 && c.y() > 3.2 && c.y() < 4.2)
+      z = 0.3, cls = SegClass::flat_ramp;
+    return true;
+  });
 }
 
 TEST(Topology, NodeRulesOnHandBuiltSegments) {
@@ -651,30 +663,18 @@ TEST(Traversability, LevelGroundLabelledRampIsFloorAndARampStaysARamp) {
 // past it) between two surfaces within a step is ground; a wider gap, or one between surfaces
 // a platform's edge apart, stays unknown.
 TEST(Traversability, ACrackOfOneCellBetweenTwoSurfacesIsFilled) {
-  const GridSpec spec =
-      OccupancyGrid::spec_for_box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(4, 2, 1.0), 0.1, 0.0);
-  OccupancyGrid grid(spec, OccupancyParams{});
-  std::vector<std::uint8_t> classes(spec.voxel_count(), kSegIgnore);
-  InsertParams insert;
-  insert.max_range_m = 10.0;
-  insert.surface_margin_m = 0.0;
-  for (int y = 0; y < spec.dims.y(); ++y) {
-    for (int x = 0; x < spec.dims.x(); ++x) {
-      const Eigen::Vector3d c = grid.centre_of({x, y, 0});
-      // Cracks at x 1.0-1.1 (one cell) and 2.0-2.2 (two) over the floor; at x 3.0-3.1 one
-      // between the floor and a 0.3 m platform from x 3.1.
-      if ((c.x() > 1.0 && c.x() < 1.1) || (c.x() > 2.0 && c.x() < 2.2) ||
-          (c.x() > 3.0 && c.x() < 3.1)) {
-        continue;
-      }
-      const double z = c.x() > 3.1 ? 0.3 : 0.0;
-      const Eigen::Vector3f p(float(c.x()), float(c.y()), float(z));
-      for (int k = 0; k < 3; ++k)
-        grid.insert_points({p}, Eigen::Vector3d(c.x(), c.y(), 0.9), insert);
-      classes[grid.index(grid.key_of(p.cast<double>()))] =
-          std::uint8_t(z > 0 ? SegClass::flat_ramp : SegClass::floor);
+  // Cracks at x 1.0-1.1 (one cell) and 2.0-2.2 (two) over the floor; at x 3.0-3.1 one between
+  // the floor and a 0.3 m platform from x 3.1.
+  const HandScene s = columns_scene({4, 2}, [](const Eigen::Vector3d& c, double& z, SegClass& cls) {
+    if ((c.x() > 1.0 && c.x() < 1.1) || (c.x() > 2.0 && c.x() < 2.2) ||
+        (c.x() > 3.0 && c.x() < 3.1)) {
+      return false;
     }
-  }
+    if (c.x() > 3.1) z = 0.3, cls = SegClass::flat_ramp;
+    return true;
+  });
+  const OccupancyGrid& grid = s.grid;
+  const std::vector<std::uint8_t>& classes = s.classes;
   TraversabilityParams params;
   params.robot_radius_m = 0.1;
   const TraversabilityMap map = TraversabilityMap::from_maps(grid, classes, params);
@@ -695,25 +695,13 @@ TEST(Traversability, ACrackOfOneCellBetweenTwoSurfacesIsFilled) {
 // along it only moves north or south are allowed (no way along the bridge). At the mean height
 // of each voxel's points the platform is level (within 2 cm), and a path runs along it.
 TEST(Traversability, APlatformSplitAcrossAVoxelBoundaryIsLevelAtItsPointsHeights) {
-  const GridSpec spec =
-      OccupancyGrid::spec_for_box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(4, 3, 1.0), 0.1, 0.0);
-  OccupancyGrid grid(spec, OccupancyParams{});
-  std::vector<std::uint8_t> classes(spec.voxel_count(), kSegIgnore);
-  InsertParams insert;
-  insert.max_range_m = 10.0;
-  insert.surface_margin_m = 0.0;
-  for (int y = 0; y < spec.dims.y(); ++y) {
-    for (int x = 0; x < spec.dims.x(); ++x) {
-      const Eigen::Vector3d c = grid.centre_of({x, y, 0});
-      const bool platform = c.x() > 0.5 && c.x() < 3.5 && c.y() > 0.9 && c.y() < 2.1;
-      const double z = !platform ? 0.0 : c.y() < 1.5 ? 0.334 : 0.352;
-      const Eigen::Vector3f p(float(c.x()), float(c.y()), float(z));
-      for (int k = 0; k < 3; ++k)
-        grid.insert_points({p}, Eigen::Vector3d(c.x(), c.y(), 0.9), insert);
-      classes[grid.index(grid.key_of(p.cast<double>()))] =
-          std::uint8_t(platform ? SegClass::inclined_ramp : SegClass::floor);
-    }
-  }
+  const HandScene s = columns_scene({4, 3}, [](const Eigen::Vector3d& c, double& z, SegClass& cls) {
+    if (c.x() > 0.5 && c.x() < 3.5 && c.y() > 0.9 && c.y() < 2.1)
+      z = c.y() < 1.5 ? 0.334 : 0.352, cls = SegClass::inclined_ramp;
+    return true;
+  });
+  const OccupancyGrid& grid = s.grid;
+  const std::vector<std::uint8_t>& classes = s.classes;
   TraversabilityParams params;  // the explorer's rules (explorer_traversability)
   params.level_wheels_on_paths = true;
   params.ramp_sides_are_drops = true;
