@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
   mission_cmd->add_flag("--hit-heights,!--no-hit-heights",
                         mission.topology.traversability.hit_height_surfaces,
                         "Surfaces at the mean height of the points in their voxel, not the "
-                        "voxel's centre (default; TraversabilityParams)");
+                        "voxel's centre (default: off; TraversabilityParams)");
   mission_cmd->add_flag("--level-ramps-are-floor,!--no-level-ramps-are-floor",
                         mission.topology.traversability.level_ramps_are_floor,
                         "Ramp cells on level ground at the floor's height are floor (default; "

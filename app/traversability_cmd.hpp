@@ -24,8 +24,7 @@ struct TraversabilityCommandOptions {
   // Which of params' rules the command line gave; the others are the run's own, from the
   // report's `options` (fitted-ramp-slopes, level-ramps-are-floor, robot-radius,
   // path-clearance, ramp-cost: 1 where a report written before session 28 has none, and
-  // hit-heights: on where one written before session 35 has none, its grid file has no
-  // heights then and its surfaces are the voxels' centres either way), or
+  // hit-heights: off where one written before session 35 has none, as its run had it), or
   // params' when the report has no `options` (one written before session 24).
   bool fitted_ramp_slopes_given = false, level_ramps_given = false, robot_radius_given = false;
   bool hit_heights_given = false;

@@ -209,7 +209,7 @@ TEST(Mission, TheReportRecordsTheOptionsItRanWith) {
   EXPECT_EQ(o["uphill-goals"], false);
   EXPECT_DOUBLE_EQ(o["pass-progress"].get<double>(), 2.0);
   EXPECT_EQ(o["level-ramps-are-floor"], false);
-  EXPECT_EQ(o["hit-heights"], true);
+  EXPECT_EQ(o["hit-heights"], false);
   EXPECT_DOUBLE_EQ(o["frontier-path-power"].get<double>(), 2.0);
   EXPECT_EQ(o["no-depth-noise"], true);
   EXPECT_EQ(o["no-semantic"], true);  // small_mission() leaves the semantic map out

@@ -1155,11 +1155,11 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
     const std::string text = ::testing::internal::GetCapturedStdout();
     return std::make_pair(status, text.substr(text.rfind("rules:")));
   };
-  // No ramp-cost or hit-heights in the report (one written before them): 1, and on.
+  // No ramp-cost or hit-heights in the report (one written before them): 1, and off.
   EXPECT_EQ(rules(options),
             std::make_pair(0, std::string("rules: the run's own (report.json options) but as "
                                           "given: fitted ramp slopes on, level ramps are floor "
-                                          "off, hit heights on, robot radius 0.28 m, path "
+                                          "off, hit heights off, robot radius 0.28 m, path "
                                           "clearance 0.30 m, ramp cost 1.00\n")));
   TraversabilityCommandOptions given = options;
   given.params.level_ramps_are_floor = true;
@@ -1168,9 +1168,9 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
   std::ofstream(dir / "report.json")
       << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
          R"( "level-ramps-are-floor": false, "robot-radius": 0.28, "path-clearance": 0.3,)"
-         R"( "ramp-cost": 1.5, "hit-heights": false}})";
+         R"( "ramp-cost": 1.5, "hit-heights": true}})";
   EXPECT_NE(rules(options).second.find("ramp cost 1.50"), std::string::npos);
-  EXPECT_NE(rules(options).second.find("hit heights off"), std::string::npos);
+  EXPECT_NE(rules(options).second.find("hit heights on"), std::string::npos);
   // A field of the wrong type is named.
   std::ofstream(dir / "report.json")
       << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
