@@ -173,13 +173,13 @@ void run_map_bench(const MapBenchOptions& options) {
     std::printf("%-40s %8.2f ms/frame %8.1f Mpoints/s %8.1f MB\n", what, 1000.0 * seconds / n,
                 double(pixels) / seconds / 1e6, double(memory) / (1024.0 * 1024.0));
   };
-  const size_t grid_bytes = ours.spec().voxel_count() * 8;
+  const size_t grid_bytes = ours.memory_bytes();
   row("ours, OctoMap's clearing", ours_s, grid_bytes);
   row("ours, mission settings", mission_s, grid_bytes);
   char large_what[64];
   std::snprintf(large_what, sizeof large_what, "ours, mission settings, %.0f x %.0f m grid",
                 large_spec.dims.x() * res, large_spec.dims.y() * res);
-  row(large_what, large_s, large_spec.voxel_count() * 8);
+  row(large_what, large_s, large_grid->memory_bytes());
   row("OctoMap insertPointCloud, discretize", fast_s, fast.memoryUsage());
   if (options.octomap_default) {
     row("OctoMap insertPointCloud, default", slow_s, slow_tree->memoryUsage());

@@ -142,6 +142,11 @@ class OccupancyGrid {
   static constexpr std::uint16_t kMaxHitCount = 65535;
   VoxelCounts counts() const;
   std::int64_t frames_inserted() const { return frames_; }
+  // The bytes of the per-voxel arrays (what the memory budget counts).
+  size_t memory_bytes() const {
+    return log_odds_.size() * sizeof(float) + stamps_.size() * sizeof(std::uint32_t) +
+           hit_z_.size() * sizeof(float) + hit_count_.size() * sizeof(std::uint16_t);
+  }
 
   // The raw grid file (README documents the layout); written atomically.
   void save(const std::filesystem::path& path) const;
