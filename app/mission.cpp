@@ -404,18 +404,19 @@ MissionResult run_mission(const MissionOptions& options) {
   };
   // The odometry's drift against the truth through the mapping drive, at every camera frame:
   // mean and largest, and every 10 s [time_s, position error m, yaw error deg, x error m, y
-  // error m] (where a drive lost its pose: a turn, a ramp, a wall it brushed; x and y signed,
-  // odometry less truth, world frame: which way the map and the victims are shifted).
+  // error m, height error m] (where a drive lost its pose: a turn, a ramp, a wall it brushed;
+  // x, y and height signed, odometry less truth, world frame: which way the map and the
+  // victims are shifted).
   struct Drift {
     double sum_m = 0.0, max_m = 0.0, last_sample_s = -1e9;
     std::int64_t samples = 0;
     nlohmann::json timeline = nlohmann::json::array();
-    void sample(double t, const Pose2& odom, const Pose2& truth) {
+    void sample(double t, const Pose2& odom, const Pose2& truth, double height_error_m) {
       const double e = std::hypot(odom.x_m - truth.x_m, odom.y_m - truth.y_m);
       sum_m += e, max_m = std::max(max_m, e), ++samples;
       if (t - last_sample_s >= 10.0) {
         const double yaw = rad_to_deg(std::abs(wrap_angle_rad(odom.yaw_rad - truth.yaw_rad)));
-        timeline.push_back({t, e, yaw, odom.x_m - truth.x_m, odom.y_m - truth.y_m});
+        timeline.push_back({t, e, yaw, odom.x_m - truth.x_m, odom.y_m - truth.y_m, height_error_m});
         last_sample_s = t;
       }
     }
@@ -583,7 +584,8 @@ MissionResult run_mission(const MissionOptions& options) {
       visibility.observe(frame);
     }
     track.push_back(ground_point());
-    drift.sample(frame.time_s, sim.odometry().pose(), sim.robot().pose2());
+    drift.sample(frame.time_s, sim.odometry().pose(), sim.robot().pose2(),
+                 sim.odometry().z_m() - sim.robot().T_world_body().translation().z());
     if (navigate && options.topology.history_every_s > 0 && frame.time_s >= next_history_s) {
       const ModuleTiming::Scope timed(timing, "topology");
       next_history_s += options.topology.history_every_s;

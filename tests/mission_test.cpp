@@ -138,9 +138,13 @@ TEST(Mission, TheWallsSeenBeforeHoldAGyroThatDrifts) {
     ASSERT_GE(timeline.size(), 5u) << m->dump(2);
     EXPECT_DOUBLE_EQ(timeline[0][0].get<double>(), 0.0);
     EXPECT_NEAR(timeline[0][1].get<double>(), 0.0, 1e-6);
+    EXPECT_NEAR(timeline[0][5].get<double>(), 0.0, 1e-6);
     EXPECT_NEAR(timeline[1][0].get<double>() - timeline[0][0].get<double>(), 10.0, 0.1);
     for (const nlohmann::json& sample : timeline) {
-      ASSERT_EQ(sample.size(), 5u) << sample.dump();
+      ASSERT_EQ(sample.size(), 6u) << sample.dump();
+      // The height error, signed, in its place: 0 at the start, then what the ramps' climbs
+      // leave without the height anchor (measured: up to 0.053 m at 100 s on this drive).
+      EXPECT_LT(std::abs(sample[5].get<double>()), 0.1) << sample.dump();
       EXPECT_NEAR(std::hypot(sample[3].get<double>(), sample[4].get<double>()),
                   sample[1].get<double>(), 1e-9)
           << sample.dump();
