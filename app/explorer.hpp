@@ -53,8 +53,9 @@ struct ExplorationOptions {
   // file's controller (0.8 rad/s for the P3-AT, which its skid turns at about 0.5 rad/s; 1.6
   // turns it at about 1.0). The navigation and a route keep the controller's, and the
   // targets' turn cost (FrontierParams::turn_cost_m_per_rad) stays as it is. Measured worse in
-  // session 34 (README "Exploration").
-  double turn_rate_radps = 0.0;
+  // session 34, when the corridor bridge's map was not crossable half the time; 1.2 the default
+  // since session 36, with TraversabilityParams::hit_height_surfaces (README "Exploration").
+  double turn_rate_radps = 1.2;
   double slack_s = 15.0;  // a leg not done in slack_s plus twice its length at speed is stuck
   double backoff_s = 2.0;
   double backoff_speed_mps = 0.1;

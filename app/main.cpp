@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
   mission_cmd->add_flag("--hit-heights,!--no-hit-heights",
                         mission.topology.traversability.hit_height_surfaces,
                         "Surfaces at the mean height of the points in their voxel, not the "
-                        "voxel's centre (default: off; TraversabilityParams)");
+                        "voxel's centre (default: on; TraversabilityParams)");
   mission_cmd->add_flag("--level-ramps-are-floor,!--no-level-ramps-are-floor",
                         mission.topology.traversability.level_ramps_are_floor,
                         "Ramp cells on level ground at the floor's height are floor (default; "
@@ -234,7 +234,7 @@ int main(int argc, char** argv) {
   mission_cmd
       ->add_option("--explore-turn-rate", mission.exploration.turn_rate_radps,
                    "Exploring, turn at up to this yaw rate command, the heading gain raised in "
-                   "step (rad/s; 0: the robot file's controller; ExplorationOptions)")
+                   "step (rad/s; default 1.2; 0: the robot file's controller; ExplorationOptions)")
       ->check(CLI::Range(0.0, 5.0))
       ->capture_default_str();
   mission_cmd
@@ -276,6 +276,9 @@ int main(int argc, char** argv) {
   mission_cmd->add_flag("--height-anchor,!--no-height-anchor", mission.height_anchor,
                         "Correct the odometry's height against the ground seen before "
                         "(default; HeightAnchor)");
+  mission_cmd->add_flag("--anchor-level-only,!--no-anchor-level-only", mission.anchor.level_only,
+                        "The height anchor on level cells only, laid while the robot stands "
+                        "level and its height is trusted (default; HeightAnchorParams)");
   mission_cmd->add_flag("--wall-match,!--no-wall-match", mission.wall_match,
                         "Correct the odometry's x, y and heading against the walls seen before "
                         "(default; WallMatcher)");

@@ -87,6 +87,7 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"no-depth-noise", !depth_noise},
           {"map-by-truth", o.map_by_ground_truth},
           {"height-anchor", o.height_anchor},
+          {"anchor-level-only", o.anchor.level_only},
           {"wall-match", o.wall_match},
           {"resolution", o.map.resolution_m},
           {"free-range", o.map.insert.free_range_m},
@@ -469,10 +470,12 @@ MissionResult run_mission(const MissionOptions& options) {
   };
   // The odometry's height against the ground seen before (HeightAnchor): on the frames the
   // metric map takes, while the robot stands level (on a slope the odometry's x, y error along
-  // it reads as a height error).
+  // it reads as a height error); the frame's points anchor while the anchor trusts the height
+  // (with HeightAnchorParams::level_only, not after a climb or a tilt until it is measured
+  // again).
   std::optional<HeightAnchor> anchor;
   struct AnchorStats {
-    size_t frames = 0, corrections = 0;
+    size_t frames = 0, corrections = 0, untrusted = 0;
     double corrected_m = 0.0, largest_offset_m = 0.0;
   } anchor_stats;
   const auto localizes = [&](bool on) { return on && mapper && !options.map_by_ground_truth; };
@@ -561,18 +564,24 @@ MissionResult run_mission(const MissionOptions& options) {
     std::vector<Eigen::Vector3f>& anchor_points = frame_points;
     ++anchor_stats.frames;
     // The IMU's attitude (exact here, as the odometry reads it).
-    const double level = deg_to_rad(options.anchor_level_deg);
-    if (std::abs(sim.robot().pitch_rad()) <= level && std::abs(sim.robot().roll_rad()) <= level) {
-      if (const std::optional<double> off = anchor->offset_m(anchor_points)) {
-        const double dz = -options.anchor_gain * *off;
-        sim.odometry().correct_height(dz);
-        for (Eigen::Vector3f& p : anchor_points) p.z() += float(dz);
-        ++anchor_stats.corrections;
-        anchor_stats.corrected_m += std::abs(dz);
-        anchor_stats.largest_offset_m = std::max(anchor_stats.largest_offset_m, std::abs(*off));
-      }
+    const double limit = deg_to_rad(options.anchor_level_deg);
+    const bool level =
+        std::abs(sim.robot().pitch_rad()) <= limit && std::abs(sim.robot().roll_rad()) <= limit;
+    const std::optional<double> off =
+        level ? anchor->offset_m(anchor_points) : std::optional<double>{};
+    if (off) {
+      const double dz = -options.anchor_gain * *off;
+      sim.odometry().correct_height(dz);
+      for (Eigen::Vector3f& p : anchor_points) p.z() += float(dz);
+      ++anchor_stats.corrections;
+      anchor_stats.corrected_m += std::abs(dz);
+      anchor_stats.largest_offset_m = std::max(anchor_stats.largest_offset_m, std::abs(*off));
     }
-    anchor->add(anchor_points);
+    if (anchor->trusts(level, off, frame.time_s)) {
+      anchor->add(anchor_points);
+    } else {
+      ++anchor_stats.untrusted;
+    }
   };
   sim.set_frame_callback([&](const CameraFrame& frame) {
     if (!mapping_phase) {
@@ -725,6 +734,7 @@ MissionResult run_mission(const MissionOptions& options) {
        std::abs(sim.odometry().z_m() - sim.robot().T_world_body().translation().z())},
       {"height_anchor", anchor ? nlohmann::json{{"frames", anchor_stats.frames},
                                                 {"corrections", anchor_stats.corrections},
+                                                {"frames_not_anchoring", anchor_stats.untrusted},
                                                 {"corrected_m", anchor_stats.corrected_m},
                                                 {"largest_offset_m", anchor_stats.largest_offset_m},
                                                 {"anchors", anchor->anchors()}}

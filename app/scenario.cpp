@@ -357,6 +357,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     FieldReader localization = top.map("localization");
     m.wall_match = localization.boolean_or("wall_match", m.wall_match);
     m.height_anchor = localization.boolean_or("height_anchor", m.height_anchor);
+    m.anchor.level_only = localization.boolean_or("anchor_level_only", m.anchor.level_only);
     localization.finish();
   }
 

@@ -109,8 +109,9 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
       if (!options.robot_radius_given)
         params.robot_radius_m = field("robot-radius", false).get<double>();
       exploration.path_clearance_m = field("path-clearance", false).get<double>();
-      if (!options.hit_heights_given && o.contains("hit-heights"))
-        params.hit_height_surfaces = field("hit-heights", true).get<bool>();
+      if (!options.hit_heights_given)
+        params.hit_height_surfaces =
+            o.contains("hit-heights") && field("hit-heights", true).get<bool>();
       // Reports before session 28 had no ramp cost: their runs counted ramps as the floor.
       exploration.ramp_cost_factor =
           o.contains("ramp-cost") ? field("ramp-cost", false).get<double>() : 1.0;

@@ -36,6 +36,21 @@ bool HeightAnchor::anchors(const Cell& c) const {
   return variance <= params_.max_spread_m * params_.max_spread_m;
 }
 
+bool HeightAnchor::level_anchor(size_t i) const {
+  const Cell& c = cells_[i];
+  if (!anchors(c)) return false;
+  const float mean = c.sum_m / c.count;
+  const int x = int(i % size_t(dims_.x())), y = int(i / size_t(dims_.x()));
+  constexpr int kSteps[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  for (const auto& step : kSteps) {
+    const int nx = x + step[0], ny = y + step[1];
+    if (nx < 0 || ny < 0 || nx >= dims_.x() || ny >= dims_.y()) continue;
+    const Cell& n = cells_[size_t(ny) * size_t(dims_.x()) + size_t(nx)];
+    if (anchors(n) && std::abs(n.sum_m / n.count - mean) > params_.max_step_m) return false;
+  }
+  return true;
+}
+
 size_t HeightAnchor::anchors() const {
   return size_t(
       std::count_if(cells_.begin(), cells_.end(), [this](const Cell& c) { return anchors(c); }));
@@ -46,7 +61,10 @@ std::optional<double> HeightAnchor::offset_m(
   differences_.clear();
   for (const Eigen::Vector3f& p : points_world_m) {
     const size_t i = cell_of(p);
-    if (i == std::numeric_limits<size_t>::max() || !anchors(cells_[i])) continue;
+    if (i == std::numeric_limits<size_t>::max() ||
+        !(params_.level_only ? level_anchor(i) : anchors(cells_[i]))) {
+      continue;
+    }
     const float d = p.z() - cells_[i].sum_m / cells_[i].count;
     if (std::abs(d) <= params_.max_offset_m) differences_.push_back(d);
   }
@@ -64,6 +82,21 @@ std::optional<double> HeightAnchor::offset_m(
   double sum = 0.0;
   for (size_t i = best_begin; i < best_end; ++i) sum += differences_[i];
   return sum / double(in_window);
+}
+
+bool HeightAnchor::trusts(bool level, const std::optional<double>& offset_m, double time_s) {
+  if (!params_.level_only) return true;
+  if (!level) {
+    trusted_ = false;
+    level_since_s_.reset();
+    return false;
+  }
+  if (!level_since_s_) level_since_s_ = time_s;
+  if (!trusted_) {
+    trusted_ = (offset_m && std::abs(*offset_m) <= params_.resume_within_m) ||
+               time_s - *level_since_s_ >= params_.resume_after_s;
+  }
+  return trusted_;
 }
 
 void HeightAnchor::add(const std::vector<Eigen::Vector3f>& points_world_m) {

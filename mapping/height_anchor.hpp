@@ -26,6 +26,16 @@ struct HeightAnchorParams {
   // deviation). A wall's face, a victim or a platform's edge spreads wider. (A 15.8 deg ramp's
   // surface spreads 0.008 m over a cell, the camera's depth noise about as much at 2 m.)
   double max_spread_m = 0.02;
+  // Level anchors only (the default since session 36; `--no-anchor-level-only`: off): the
+  // offset is measured on level cells alone, a cell whose mean differs from a settled
+  // neighbour's by more than max_step_m lying on a slope or at an edge, where the odometry's
+  // x, y error reads as a height error (0.28 m per m on a 15.8 deg ramp: it rises 0.028 m per
+  // 0.1 m cell); and the frames anchor only while the robot stands level and the height is
+  // trusted (trusts()). Measured in session 36 (README "Exploration"): the height at the end
+  // of the large arena's explorations (seeds 1-8) 0.000-0.068 m off, above 0.035 in two;
+  // without it 0.064-0.067 in seeds 5-7; the corridor bridge alone 0.0001 m against 0.015.
+  bool level_only = true;
+  double max_step_m = 0.012;
   double max_surface_m = 0.6;  // points above this are not ground (wall faces, victims' tops)
   double max_offset_m = 0.5;   // larger differences are other surfaces, not drift
   // An offset is reported when at least min_matches points fall on anchors and the
@@ -33,6 +43,14 @@ struct HeightAnchorParams {
   // wrong anchor (the odometry's x, y error puts a platform's top over the floor beside it).
   int min_matches = 150;
   double min_share = 0.4;
+  // After a climb or a tilt the odometry's height holds the slipping wheels' error (measured:
+  // 0.05-0.06 m at the top of the large arena's bridge ramp, 0.34 m high), and whatever it sees
+  // then would anchor with it. So the points anchor again only once an offset within
+  // resume_within_m has been measured against the anchors laid before, or after resume_after_s
+  // level with none measured (new ground with nothing anchored in view is anchored as the
+  // odometry has it).
+  double resume_within_m = 0.01;
+  double resume_after_s = 10.0;
 };
 
 class HeightAnchor {
@@ -41,11 +59,17 @@ class HeightAnchor {
   HeightAnchor(const Eigen::Vector2d& origin_m, const Eigen::Vector2i& dims,
                const HeightAnchorParams& params = {});
 
-  // How far the points (world frame, m) stand above the anchors they fall on: the mean of the
-  // densest 3 cm of their differences; none when too few fall on anchors or they disagree.
+  // How far the points (world frame, m) stand above the anchors they fall on (with
+  // level_only, the level ones): the mean of the densest 3 cm of their differences; none when
+  // too few fall on anchors or they disagree.
   std::optional<double> offset_m(const std::vector<Eigen::Vector3f>& points_world_m) const;
   // Adds the points to the cells that have not yet kept their first keep_points.
   void add(const std::vector<Eigen::Vector3f>& points_world_m);
+
+  // Whether a frame's points may anchor (trusted), from whether the robot stands level, the
+  // offset measured on the frame (before its correction) and the frame's time: see
+  // resume_within_m; always without level_only. Frames come in time order.
+  bool trusts(bool level, const std::optional<double>& offset_m, double time_s);
 
   // Cells that anchor (settled, on one surface).
   size_t anchors() const;
@@ -58,11 +82,14 @@ class HeightAnchor {
   // The cell a point falls in; SIZE_MAX outside the grid or above max_surface_m.
   size_t cell_of(const Eigen::Vector3f& p_m) const;
   bool anchors(const Cell& c) const;
+  bool level_anchor(size_t i) const;  // anchors(cells_[i]) and level with its neighbours
 
   HeightAnchorParams params_;
   Eigen::Vector2d origin_m_;
   Eigen::Vector2i dims_;
   std::vector<Cell> cells_;
+  bool trusted_ = true;                     // the odometry's height at the start is exact
+  std::optional<double> level_since_s_;     // when the robot last came to stand level
   mutable std::vector<float> differences_;  // reused by offset_m
 };
 

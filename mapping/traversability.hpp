@@ -92,11 +92,11 @@ struct TraversabilityParams {
   // boundary at 0.35 m, so depth noise put some of its columns' tops in the layer above: at
   // voxel centres its cells read 0.3 and 0.4 m, the platform (labelled ramp) "rose" across the
   // corridor, and only moves north or south were allowed on it (no way across the bridge in
-  // half the explorations in session 34's variants). Off by default (`--hit-heights`: on):
-  // measured in session 35, the large arena's explorations cross the bridge in 4 of 4 seeds
-  // with it but see no more of the floor at 1800 s, the small arena's end later and the
-  // generated one's miss a victim (README "Exploration", session 35).
-  bool hit_height_surfaces = false;
+  // half the explorations in session 34's variants). On by default since session 36 (with
+  // the explorer's faster turns, ExplorationOptions::turn_rate_radps; `--no-hit-heights`:
+  // off): the large arena's explorations cross the bridge in 4 of 4 seeds (README
+  // "Exploration", sessions 35-36).
+  bool hit_height_surfaces = true;
 };
 
 // Cells of `resolution_m` over x, y from `origin_m` (world frame, corner of cell 0).

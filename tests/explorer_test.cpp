@@ -723,6 +723,7 @@ TEST(Explorer, ItsReportSaysWhereTheTimeWent) {
   const ControllerParams controller;
   ExplorationOptions options;
   options.look_round = true;
+  options.turn_rate_radps = 0.0;  // the controller's (the faster turns: their own test)
   Explorer explorer(controller, options, [&](bool) { return world.map(); });
   const double t = world.run(explorer, 900.0);
   const nlohmann::json report = explorer.report();
@@ -754,8 +755,11 @@ TEST(Explorer, ArcsAndShortLooksTurnLessInPlaceAndSeeTheRoomAsWell) {
   // Turning while it drives up to 45 degrees of heading error, ending the look at a goal
   // within 20 degrees of the frontier (the camera sees 29 to either side) and holding 0.4 s:
   // the room is seen as well, with less time turning in place and standing (measured: 28 s
-  // turning in place and 4 s still of 58 s, against 40 and 14 of 77).
-  const auto explore = [](const ExplorationOptions& options) {
+  // turning in place and 4 s still of 58 s, against 40 and 14 of 77), at the controller's
+  // turn rate (at the explorer's default 1.2 rad/s the arcs turned more in place: 29.4 s
+  // against 23.9).
+  const auto explore = [](ExplorationOptions options) {
+    options.turn_rate_radps = 0.0;
     FakeWorld world;
     Explorer explorer(ControllerParams{}, options, [&](bool) { return world.map(); });
     world.run(explorer, 900.0);

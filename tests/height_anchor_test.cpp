@@ -55,6 +55,38 @@ TEST(HeightAnchor, PointsOverTheWrongAnchorsDoNotSwayIt) {
   EXPECT_NEAR(*off, 0.1, 0.005);
 }
 
+TEST(HeightAnchor, ARampsSlopeGivesNoHeightForAnXYError) {
+  // Floor at 0 west of x 1.5, a 15.8 deg ramp rising east of it. The odometry's height is
+  // right but it believes the robot 0.2 m west of where it is: the ramp's points then stand
+  // 0.057 m over the ramp's anchors they fall on, the floor's over the floor's by nothing.
+  const double rise = std::tan(15.8 * M_PI / 180.0);
+  const auto ramp = [rise](double x0, double x1) {
+    std::vector<Eigen::Vector3f> points = patch(x0, x1, 1.0, 3.0, 0.0);
+    for (Eigen::Vector3f& p : points) p.z() += float((p.x() - 1.5) * rise);
+    return points;
+  };
+  HeightAnchorParams any_cell;
+  any_cell.level_only = false;
+  HeightAnchor anchor(kOrigin, kDims), any(kOrigin, kDims, any_cell);
+  for (HeightAnchor* a : {&anchor, &any}) {
+    a->add(patch(0.5, 1.5, 1.0, 3.0, 0.0));
+    a->add(ramp(1.5, 3.5));
+    EXPECT_EQ(a->anchors(), 600u);  // settled on one surface, the ramp's cells too
+  }
+  std::vector<Eigen::Vector3f> frame = shifted(patch(1.0, 1.5, 1.0, 3.0, 0.0), {-0.2f, 0, 0});
+  const auto slope = shifted(ramp(1.7, 3.5), {-0.2f, 0.0f, 0.0f});
+  frame.insert(frame.end(), slope.begin(), slope.end());  // three in four on the ramp
+  const std::optional<double> off = anchor.offset_m(frame);
+  ASSERT_TRUE(off.has_value());
+  EXPECT_NEAR(*off, 0.0, 0.005);
+  // The ramp alone: no level anchor under it.
+  EXPECT_FALSE(anchor.offset_m(slope).has_value());
+  // Without level_only (before session 36) the ramp's anchors take the frame: 0.057 m.
+  const std::optional<double> any_off = any.offset_m(frame);
+  ASSERT_TRUE(any_off.has_value());
+  EXPECT_NEAR(*any_off, 0.2 * rise, 0.005);
+}
+
 TEST(HeightAnchor, AWallsFaceAnchorsNothing) {
   // A wall's face: per cell, points from the floor up to 0.6 m.
   HeightAnchor anchor(kOrigin, kDims);
@@ -92,6 +124,27 @@ TEST(HeightAnchor, TooFewPointsOnAnchorsOrNoAgreementGiveNoOffset) {
   frame.insert(frame.end(), b.begin(), b.end());
   frame.insert(frame.end(), c.begin(), c.end());
   EXPECT_FALSE(anchor.offset_m(frame).has_value());
+}
+
+TEST(HeightAnchor, AfterAClimbThePointsAnchorOnlyOnceTheHeightIsMeasuredAgain) {
+  HeightAnchorParams any_time;
+  any_time.level_only = false;
+  EXPECT_TRUE(HeightAnchor(kOrigin, kDims, any_time).trusts(false, 0.3, 1.0));
+  HeightAnchor anchor(kOrigin, kDims);
+  EXPECT_TRUE(anchor.trusts(true, std::nullopt, 0.0));    // the start's height is exact
+  EXPECT_FALSE(anchor.trusts(false, std::nullopt, 1.0));  // climbing
+  EXPECT_FALSE(anchor.trusts(true, 0.05, 5.0));           // on top, 5 cm off
+  EXPECT_FALSE(anchor.trusts(true, 0.02, 6.0));
+  EXPECT_TRUE(anchor.trusts(true, 0.008, 7.0));  // corrected to within 1 cm
+  EXPECT_TRUE(anchor.trusts(true, 0.03, 8.0));   // trusted until the next tilt
+  // Nothing anchored in view after a tilt: trusted again after resume_after_s (10 s) level.
+  EXPECT_FALSE(anchor.trusts(false, std::nullopt, 20.0));
+  EXPECT_FALSE(anchor.trusts(true, std::nullopt, 21.0));
+  EXPECT_FALSE(anchor.trusts(true, std::nullopt, 30.9));
+  EXPECT_FALSE(anchor.trusts(false, std::nullopt, 31.0));  // a tilt starts the wait again
+  EXPECT_FALSE(anchor.trusts(true, std::nullopt, 32.0));
+  EXPECT_FALSE(anchor.trusts(true, std::nullopt, 41.9));
+  EXPECT_TRUE(anchor.trusts(true, std::nullopt, 42.0));
 }
 
 TEST(HeightAnchor, BadParametersAreRefused) {

@@ -207,13 +207,14 @@ TEST(Mission, TheReportRecordsTheOptionsItRanWith) {
   EXPECT_EQ(o["frontier-gain-cap"], 40);
   EXPECT_DOUBLE_EQ(o["look-faced"].get<double>(), 10.0);
   EXPECT_DOUBLE_EQ(o["look-hold"].get<double>(), 1.0);
-  EXPECT_DOUBLE_EQ(o["explore-turn-rate"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(o["explore-turn-rate"].get<double>(), 1.2);
   EXPECT_DOUBLE_EQ(o["turn-in-place-above"].get<double>(), 0.0);
   EXPECT_EQ(o["level-ramp-goals"], false);
   EXPECT_EQ(o["uphill-goals"], false);
   EXPECT_DOUBLE_EQ(o["pass-progress"].get<double>(), 2.0);
   EXPECT_EQ(o["level-ramps-are-floor"], false);
-  EXPECT_EQ(o["hit-heights"], false);
+  EXPECT_EQ(o["hit-heights"], true);
+  EXPECT_EQ(o["anchor-level-only"], true);
   EXPECT_DOUBLE_EQ(o["frontier-path-power"].get<double>(), 2.0);
   EXPECT_EQ(o["no-depth-noise"], true);
   EXPECT_EQ(o["no-semantic"], true);  // small_mission() leaves the semantic map out

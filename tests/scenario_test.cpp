@@ -68,9 +68,9 @@ sensing:
 rates: {metric_map: 15, victim_detector: 10, semantic_points: 30, segmentation_passes: 1}
 modules: {navigate: false}
 navigation: {ramp_passages: false}
-localization: {wall_match: false}
+localization: {wall_match: false, anchor_level_only: false}
 exploration: {level_ramps_are_floor: false, look_at_start: false, frontier_path_power: 2,
-              narrow_to_finish: true, fitted_ramp_slopes: false, hit_heights: true,
+              narrow_to_finish: true, fitted_ramp_slopes: false, hit_heights: false,
               goal_ramp_clearance_m: 0.3,
               goals_by_view: false, turn_cost_m: 0.4, ramp_cost: 1.25, unknown_gain: 0.3,
               look_round: true, tour: true, frontier_gain_cap: 60, near_gain_cap: 150, look_faced_deg: 15,
@@ -97,10 +97,11 @@ expect:
   EXPECT_TRUE(s.mission.victim_search);
   EXPECT_FALSE(s.mission.wall_match);
   EXPECT_TRUE(s.mission.height_anchor);  // the default
+  EXPECT_FALSE(s.mission.anchor.level_only);
   EXPECT_TRUE(s.mission.explore);
   EXPECT_FALSE(s.mission.topology.traversability.level_ramps_are_floor);
   EXPECT_FALSE(s.mission.topology.traversability.fitted_ramp_slopes);
-  EXPECT_TRUE(s.mission.topology.traversability.hit_height_surfaces);
+  EXPECT_FALSE(s.mission.topology.traversability.hit_height_surfaces);
   EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.goal_ramp_clearance_m, 0.3);
   EXPECT_FALSE(s.mission.exploration.frontiers.assumed_is_frontier);
   EXPECT_FALSE(s.mission.exploration.frontiers.goals_by_view);

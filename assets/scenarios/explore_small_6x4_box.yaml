@@ -7,14 +7,18 @@
 # hashes were the ones explore_small_6x4 had before session 24, until session 25's odometry
 # heading (roll and pitch in the gyro's heading rate; no option brings the old one back). Since
 # session 26 it has that session's ramp rules too (fitted slopes, goals off the slopes), and
-# since session 29 the unknown in view in each target's gain.
+# since session 29 the unknown in view in each target's gain. Session 36's defaults (hit
+# heights, the explorer's turns at 1.2 rad/s) are left out: the surfaces at voxel centres and
+# the controller's turns, as here before them (with both, `explored` at 135 s, 1.00 and 4 of 4,
+# but the map's precision 0.581 against its 0.6, session 35; its drift without localization).
 format: rescue-scenario/1
 name: explore_small_6x4_box
 description: The small arena's exploration on the floor box without localization or the two rules.
 arena: ../arenas/small_6x4.yaml
 seed: 1
 plane_floor: false
-exploration: {budget_s: 300, level_ramps_are_floor: false, look_at_start: false}
+exploration: {budget_s: 300, level_ramps_are_floor: false, look_at_start: false,
+              hit_heights: false, turn_rate: 0}
 localization: {wall_match: false, height_anchor: false}
 expect:
   # Session 25 (the odometry's heading): `stuck` at 144 s, every victim found and the whole
