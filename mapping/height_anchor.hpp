@@ -44,7 +44,7 @@ struct HeightAnchorParams {
   int min_matches = 150;
   double min_share = 0.4;
   // After a climb or a tilt the odometry's height holds the slipping wheels' error (measured:
-  // 0.05-0.06 m at the top of the large arena's bridge ramp, 0.34 m high), and whatever it sees
+  // 0.05-0.07 m at the top of the large arena's bridge ramp, 0.34 m high), and whatever it sees
   // then would anchor with it. So the points anchor again only once an offset within
   // resume_within_m has been measured against the anchors laid before, or after resume_after_s
   // level with none measured (new ground with nothing anchored in view is anchored as the
