@@ -475,7 +475,7 @@ MissionResult run_mission(const MissionOptions& options) {
   // again).
   std::optional<HeightAnchor> anchor;
   struct AnchorStats {
-    size_t frames = 0, corrections = 0, untrusted = 0;
+    size_t frames = 0, corrections = 0, not_anchoring = 0;
     double corrected_m = 0.0, largest_offset_m = 0.0;
   } anchor_stats;
   const auto localizes = [&](bool on) { return on && mapper && !options.map_by_ground_truth; };
@@ -580,7 +580,7 @@ MissionResult run_mission(const MissionOptions& options) {
     if (anchor->trusts(level, off, frame.time_s)) {
       anchor->add(anchor_points);
     } else {
-      ++anchor_stats.untrusted;
+      ++anchor_stats.not_anchoring;
     }
   };
   sim.set_frame_callback([&](const CameraFrame& frame) {
@@ -732,13 +732,14 @@ MissionResult run_mission(const MissionOptions& options) {
       // platform's edge turns no wheel, and every surface seen after it is mapped that much off.
       {"height_error_m",
        std::abs(sim.odometry().z_m() - sim.robot().T_world_body().translation().z())},
-      {"height_anchor", anchor ? nlohmann::json{{"frames", anchor_stats.frames},
-                                                {"corrections", anchor_stats.corrections},
-                                                {"frames_not_anchoring", anchor_stats.untrusted},
-                                                {"corrected_m", anchor_stats.corrected_m},
-                                                {"largest_offset_m", anchor_stats.largest_offset_m},
-                                                {"anchors", anchor->anchors()}}
-                               : nlohmann::json(nullptr)},
+      {"height_anchor", anchor
+                            ? nlohmann::json{{"frames", anchor_stats.frames},
+                                             {"corrections", anchor_stats.corrections},
+                                             {"frames_not_anchoring", anchor_stats.not_anchoring},
+                                             {"corrected_m", anchor_stats.corrected_m},
+                                             {"largest_offset_m", anchor_stats.largest_offset_m},
+                                             {"anchors", anchor->anchors()}}
+                            : nlohmann::json(nullptr)},
       {"wall_match", walls ? nlohmann::json{{"frames", wall_stats.frames},
                                             {"corrections", wall_stats.corrections},
                                             {"corrected_m", wall_stats.corrected_m},
