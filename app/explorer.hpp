@@ -128,6 +128,17 @@ struct ExplorationOptions {
   // Paths keep this far from obstacles and drops where they can (the traversability's
   // clearance_cost_m; 0: shortest paths).
   double path_clearance_m = 0.45;
+  // Occupied voxels the segmentation holds no point of (it takes the points of every few
+  // frames) get their neighbours' class this many voxels deep (fill_unclassified's passes)
+  // before the explorer's map is made from them; a column of unclassified voxels alone is an
+  // obstacle. A platform's top seen from the floor, at a grazing angle, ends in a band of such
+  // voxels 0.3-0.5 m deep (the large arena's corridor bridge, session 37): with two passes (the
+  // topology's) obstacle cells lie across its top between its classified part and the
+  // unknown, no frontier is left there, and the exploration can end without crossing the
+  // bridge (large seeds 3, 6 and 10 of 1-12 in session 36). With 8 (`--class-fill-passes 8`,
+  // session 37, README "Exploration") the large arena's seeds 1 and 3-11 all crossed, but the
+  // runs that had reached 0.98 reached 0.84-0.87: left off.
+  int class_fill_passes = 2;
   // A path's move onto an inclined ramp costs this many times its length (the
   // traversability's ramp_cost_factor): the time it takes there, the shipped controller's
   // 0.2 m/s on the floor against ramp_speed_mps (a robot file with another speed keeps this

@@ -178,6 +178,12 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   mission_cmd
+      ->add_option("--class-fill-passes", mission.exploration.class_fill_passes,
+                   "Exploring, occupied voxels with no class get their neighbours' this many "
+                   "voxels deep before the explorer's map is made (ExplorationOptions)")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
+  mission_cmd
       ->add_option("--near-gain-cap", mission.exploration.frontiers.near_gain_cap_cells,
                    "A frontier whose path costs at most 4 m counts its cells up to this many "
                    "(0: off; FrontierParams)")

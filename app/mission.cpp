@@ -63,6 +63,7 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"turn-in-place-above", o.exploration.turn_in_place_above_deg},
           {"explore-turn-rate", o.exploration.turn_rate_radps},
           {"path-clearance", o.exploration.path_clearance_m},
+          {"class-fill-passes", o.exploration.class_fill_passes},
           {"ramp-cost", o.exploration.ramp_cost_factor},
           {"fitted-ramp-slopes", t.fitted_ramp_slopes},
           {"level-ramps-are-floor", t.level_ramps_are_floor},
@@ -670,7 +671,7 @@ MissionResult run_mission(const MissionOptions& options) {
             semantic->wait();
           }
           std::vector<std::uint8_t> classes = semantic->voxel_classes(mapper->grid());
-          fill_unclassified(mapper->grid(), classes);
+          fill_unclassified(mapper->grid(), classes, options.exploration.class_fill_passes);
           TraversabilityMap map = TraversabilityMap::from_maps(
               mapper->grid(), classes,
               explorer_traversability(options.topology.traversability, options.exploration));

@@ -316,6 +316,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
       }
       f.near_gain_cap_cells = int(cap);
     }
+    if (exploration.has("class_fill_passes")) {
+      const double passes = exploration.number_or("class_fill_passes", 0.0);
+      if (!(passes >= 0.0 && passes <= 100.0 && passes == std::floor(passes))) {
+        exploration.fail("class_fill_passes", "expected a whole number from 0 to 100");
+      }
+      m.exploration.class_fill_passes = int(passes);
+    }
     m.exploration.narrow_to_finish =
         exploration.boolean_or("narrow_to_finish", m.exploration.narrow_to_finish);
     m.exploration.second_looks = exploration.boolean_or("second_looks", m.exploration.second_looks);

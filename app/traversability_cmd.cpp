@@ -109,6 +109,9 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
       if (!options.robot_radius_given)
         params.robot_radius_m = field("robot-radius", false).get<double>();
       exploration.path_clearance_m = field("path-clearance", false).get<double>();
+      // Reports before session 37 had no class-fill-passes: their runs filled two voxels deep.
+      exploration.class_fill_passes =
+          o.contains("class-fill-passes") ? field("class-fill-passes", false).get<int>() : 2;
       if (!options.hit_heights_given)
         params.hit_height_surfaces =
             o.contains("hit-heights") && field("hit-heights", true).get<bool>();
@@ -146,7 +149,7 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
   }
   const OccupancyGrid& grid = *saved.grid;
   std::vector<std::uint8_t> classes = saved.classes;
-  fill_unclassified(grid, classes);
+  fill_unclassified(grid, classes, exploration.class_fill_passes);
   TraversabilityMap map =
       TraversabilityMap::from_maps(grid, classes, explorer_traversability(params, exploration));
   map.mark_driven(saved.track, options.track_radius_m);
@@ -239,10 +242,12 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
               cell_m2 * double(free_cells), cell_m2 * double(reached), victims.size());
   std::printf(
       "rules: %s but as given: fitted ramp slopes %s, level ramps are floor %s, hit heights %s, "
-      "robot radius %.2f m, path clearance %.2f m, ramp cost %.2f\n",
+      "robot radius %.2f m, path clearance %.2f m, ramp cost %.2f, classes filled %d voxels "
+      "deep\n",
       rules.c_str(), params.fitted_ramp_slopes ? "on" : "off",
       params.level_ramps_are_floor ? "on" : "off", params.hit_height_surfaces ? "on" : "off",
-      params.robot_radius_m, exploration.path_clearance_m, exploration.ramp_cost_factor);
+      params.robot_radius_m, exploration.path_clearance_m, exploration.ramp_cost_factor,
+      exploration.class_fill_passes);
   if (options.level_ramp_goals) exploration.frontiers.level_ramp_goals = *options.level_ramp_goals;
   if (options.uphill_goals) exploration.frontiers.uphill_goals = *options.uphill_goals;
   if (options.frontiers) print_frontiers(map, from, c0, c1, exploration.frontiers);

@@ -212,6 +212,7 @@ TEST(Mission, TheReportRecordsTheOptionsItRanWith) {
   EXPECT_EQ(o["level-ramp-goals"], false);
   EXPECT_EQ(o["uphill-goals"], false);
   EXPECT_DOUBLE_EQ(o["pass-progress"].get<double>(), 2.0);
+  EXPECT_EQ(o["class-fill-passes"], 2);
   EXPECT_EQ(o["level-ramps-are-floor"], false);
   EXPECT_EQ(o["hit-heights"], true);
   EXPECT_EQ(o["anchor-level-only"], true);

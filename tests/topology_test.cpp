@@ -17,6 +17,7 @@
 #include "app/topology_mapper.hpp"
 #include "app/traversability_cmd.hpp"
 #include "app/truth_map.hpp"
+#include "mapping/frontiers.hpp"
 #include "mapping/topology.hpp"
 #include "perception/seg_dataset.hpp"
 #include "test_scenes.hpp"
@@ -687,6 +688,41 @@ TEST(Traversability, ACrackOfOneCellBetweenTwoSurfacesIsFilled) {
   EXPECT_LT(map.shortest_path_m({1.5, 1.0}, {2.5, 1.0}), 0.0);
 }
 
+// A platform's top seen from the floor, at a grazing angle, ends in a band of occupied voxels
+// the segmentation holds no point of (the large arena's corridor bridge, session 37: 0.3-0.5 m
+// of them before the unknown). Filled two voxels deep (fill_unclassified's default) the rest
+// of the band is obstacle cells, between the seen top and the unknown, and no frontier there;
+// filled deeper, it is the platform's top, and its edge with the unknown a frontier.
+TEST(Traversability, AnUnclassifiedBandAtTheSeenEdgeIsGroundWhenFilledDeepEnough) {
+  // A platform 0.34 m high over the whole 3 x 2 m scene, seen up to x 2.5; x 2.0-2.5 without
+  // classes.
+  HandScene s = columns_scene({3, 2}, [](const Eigen::Vector3d& c, double& z, SegClass& cls) {
+    z = 0.34, cls = SegClass::flat_ramp;
+    return c.x() < 2.5;
+  });
+  for (size_t i = 0; i < s.classes.size(); ++i) {
+    if (s.grid.centre_of(s.grid.key_of_index(i)).x() > 2.0) s.classes[i] = kSegIgnore;
+  }
+  TraversabilityParams params;
+  params.robot_radius_m = 0.1;
+  for (const int passes : {2, 8}) {
+    std::vector<std::uint8_t> classes = s.classes;
+    fill_unclassified(s.grid, classes, passes);
+    const TraversabilityMap map = TraversabilityMap::from_maps(s.grid, classes, params);
+    const std::vector<FrontierCluster> clusters = find_frontiers(map, FrontierParams{});
+    SCOPED_TRACE(testing::Message() << passes << " passes");
+    EXPECT_EQ(map.kind_at({2.15, 1.0}), CellKind::flat_ramp);
+    if (passes == 2) {
+      EXPECT_EQ(map.kind_at({2.45, 1.0}), CellKind::obstacle);
+      EXPECT_TRUE(clusters.empty());
+    } else {
+      EXPECT_EQ(map.kind_at({2.45, 1.0}), CellKind::flat_ramp);
+      ASSERT_EQ(clusters.size(), 1u);
+      EXPECT_NEAR(clusters[0].centroid_m.x(), 2.45, 1e-6);
+    }
+  }
+}
+
 // The large arena's corridor bridge: its platform's top (0.339 m) lies 1.1 cm under the voxel
 // boundary at 0.35 m, so with depth noise some columns' top voxel is the layer above (here the
 // platform's north half, whose points read 0.352 m, against 0.334 m on its south half), and the
@@ -1155,12 +1191,14 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
     const std::string text = ::testing::internal::GetCapturedStdout();
     return std::make_pair(status, text.substr(text.rfind("rules:")));
   };
-  // No ramp-cost or hit-heights in the report (one written before them): 1, and off.
+  // No ramp-cost, hit-heights or class-fill-passes in the report (one written before them): 1,
+  // off and 2.
   EXPECT_EQ(rules(options),
             std::make_pair(0, std::string("rules: the run's own (report.json options) but as "
                                           "given: fitted ramp slopes on, level ramps are floor "
                                           "off, hit heights off, robot radius 0.28 m, path "
-                                          "clearance 0.30 m, ramp cost 1.00\n")));
+                                          "clearance 0.30 m, ramp cost 1.00, classes filled 2 "
+                                          "voxels deep\n")));
   TraversabilityCommandOptions given = options;
   given.params.level_ramps_are_floor = true;
   given.level_ramps_given = true;
@@ -1168,8 +1206,9 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
   std::ofstream(dir / "report.json")
       << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
          R"( "level-ramps-are-floor": false, "robot-radius": 0.28, "path-clearance": 0.3,)"
-         R"( "ramp-cost": 1.5, "hit-heights": true}})";
+         R"( "ramp-cost": 1.5, "hit-heights": true, "class-fill-passes": 8}})";
   EXPECT_NE(rules(options).second.find("ramp cost 1.50"), std::string::npos);
+  EXPECT_NE(rules(options).second.find("classes filled 8 voxels deep"), std::string::npos);
   EXPECT_NE(rules(options).second.find("hit heights on"), std::string::npos);
   // A field of the wrong type is named.
   std::ofstream(dir / "report.json")
