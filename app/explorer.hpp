@@ -136,8 +136,9 @@ struct ExplorationOptions {
   // topology's) obstacle cells lie across its top between its classified part and the
   // unknown, no frontier is left there, and the exploration can end without crossing the
   // bridge (large seeds 3, 6 and 10 of 1-12 in session 36). With 8 (`--class-fill-passes 8`,
-  // session 37, README "Exploration") the large arena's seeds 1 and 3-11 all crossed, but the
-  // runs that had reached 0.98 reached 0.84-0.87: left off.
+  // session 37, README "Exploration") the large arena's seeds 1 and 3-11 all crossed, but
+  // seeds 1 and 11, which had reached 0.99 and 0.98 of the floor, reached 0.84 and 0.87: left
+  // off.
   int class_fill_passes = 2;
   // A path's move onto an inclined ramp costs this many times its length (the
   // traversability's ramp_cost_factor): the time it takes there, the shipped controller's

@@ -110,8 +110,16 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
         params.robot_radius_m = field("robot-radius", false).get<double>();
       exploration.path_clearance_m = field("path-clearance", false).get<double>();
       // Reports before session 37 had no class-fill-passes: their runs filled two voxels deep.
-      exploration.class_fill_passes =
-          o.contains("class-fill-passes") ? field("class-fill-passes", false).get<int>() : 2;
+      exploration.class_fill_passes = 2;
+      if (o.contains("class-fill-passes")) {
+        const double passes = field("class-fill-passes", false).get<double>();
+        if (!(passes >= 0.0 && passes <= 100.0 && passes == std::floor(passes))) {
+          throw std::runtime_error(report_path.string() +
+                                   ": field options.class-fill-passes: expected a whole number "
+                                   "from 0 to 100");
+        }
+        exploration.class_fill_passes = int(passes);
+      }
       if (!options.hit_heights_given)
         params.hit_height_surfaces =
             o.contains("hit-heights") && field("hit-heights", true).get<bool>();

@@ -1210,6 +1210,16 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
   EXPECT_NE(rules(options).second.find("ramp cost 1.50"), std::string::npos);
   EXPECT_NE(rules(options).second.find("classes filled 8 voxels deep"), std::string::npos);
   EXPECT_NE(rules(options).second.find("hit heights on"), std::string::npos);
+  // A fill depth that is no whole number is named.
+  std::ofstream(dir / "report.json")
+      << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
+         R"( "level-ramps-are-floor": false, "robot-radius": 0.28, "path-clearance": 0.3,)"
+         R"( "class-fill-passes": 2.5}})";
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(run_traversability_command(options), 2);
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find(
+                "field options.class-fill-passes: expected a whole number from 0 to 100"),
+            std::string::npos);
   // A field of the wrong type is named.
   std::ofstream(dir / "report.json")
       << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
