@@ -135,7 +135,8 @@ struct ExplorationOptions {
   // voxels 0.3-0.5 m deep (the large arena's corridor bridge, session 37): with two passes (the
   // topology's) obstacle cells lie across its top between its classified part and the
   // unknown, no frontier is left there, and the exploration can end without crossing the
-  // bridge (large seeds 3, 6 and 10 of 1-12 in session 36). With 8 (`--class-fill-passes 8`,
+  // bridge (traced in large seed 3; seeds 6 and 10 of session 36 ended the same way, not
+  // traced). With 8 (`--class-fill-passes 8`,
   // session 37, README "Exploration") the large arena's seeds 1 and 3-11 all crossed, but
   // seeds 1 and 11, which had reached 0.99 and 0.98 of the floor, reached 0.84 and 0.87: left
   // off.
