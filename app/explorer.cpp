@@ -48,6 +48,7 @@ void mark_found_victims(TraversabilityMap& map, const std::vector<Eigen::Vector2
 Explorer::Explorer(const ControllerParams& controller, const ExplorationOptions& options,
                    MapSource maps)
     : controller_(controller), fast_(controller), options_(options), maps_(std::move(maps)) {
+  frontiers_ = options_.frontiers;
   if (options_.turn_rate_radps > 0.0 && controller_.max_turn_rate_radps > 0.0) {
     fast_.heading_gain *= options_.turn_rate_radps / controller_.max_turn_rate_radps;
     fast_.max_turn_rate_radps = options_.turn_rate_radps;
@@ -151,8 +152,14 @@ bool Explorer::cut_off_from_start() const {
 
 bool Explorer::choose_on_map(const Pose2& pose, double t_s, bool final_check) {
   const Eigen::Vector2d p(pose.x_m, pose.y_m);
+  if (final_check && final_rules_from_s_ < 0.0) {
+    // Run short of frontiers once: from now on smaller clusters count too (the source takes
+    // its own final rules from the same call).
+    final_rules_from_s_ = t_s;
+    frontiers_.min_cluster_cells = options_.final_min_cluster_cells;
+  }
   refresh_map(final_check);
-  clusters_ = find_frontiers(*map_, options_.frontiers, &ignore_);
+  clusters_ = find_frontiers(*map_, frontiers_, &ignore_);
   const std::vector<size_t> sources = source_cells(p);
   if (sources.empty()) {
     reachable_area_m2_ = 0.0;
@@ -609,7 +616,7 @@ Twist Explorer::command(const Pose2& pose, double t_s, double pitch_rad, double 
       if (t_s >= next_refresh_s_) {
         next_refresh_s_ = t_s + options_.replan_every_s;
         refresh_map(false);
-        clusters_ = find_frontiers(*map_, options_.frontiers, &ignore_);
+        clusters_ = find_frontiers(*map_, frontiers_, &ignore_);
         // Not while on a ramp's slope: the next target may lie behind, and a skid-steer robot
         // turning round there slides down it (the small arena: a frontier seen from the east
         // ramp's top on the way down, the next goal 0.6 m behind on the platform, a turn, a
@@ -737,6 +744,8 @@ nlohmann::json Explorer::report() const {
                         {"spot_blocked", r.blocked}});
   }
   return {{"end_reason", end_reason_},
+          {"final_rules_from_s",
+           final_rules_from_s_ >= 0.0 ? nlohmann::json(final_rules_from_s_) : nlohmann::json()},
           {"targets_chosen", selected_},
           {"looks_round", looks_round_},
           {"frontiers_visited", visited_},

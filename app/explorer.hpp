@@ -141,6 +141,15 @@ struct ExplorationOptions {
   // seeds 1 and 11, which had reached 0.99 and 0.98 of the floor, reached 0.84 and 0.87: left
   // off.
   int class_fill_passes = 2;
+  // The final rules: from the first time the explorer is about to end for want of frontiers
+  // (its final check), the maps are made with this many fill passes instead, and clusters of
+  // final_min_cluster_cells count as frontiers. A frontier the shallow fill hid is found
+  // before the exploration ends (the large arena's corridor bridge: seen from the floor, the
+  // far end of its platform's top is a 7-cell frontier once the band is filled), while an
+  // exploration that never runs short of frontiers runs as with class_fill_passes and
+  // min_cluster_cells alone (session 38). Set them to those for one rule throughout.
+  int final_class_fill_passes = 8;
+  int final_min_cluster_cells = 4;
   // A path's move onto an inclined ramp costs this many times its length (the
   // traversability's ramp_cost_factor): the time it takes there, the shipped controller's
   // 0.2 m/s on the floor against ramp_speed_mps (a robot file with another speed keeps this
@@ -348,6 +357,10 @@ class Explorer {
   double reachable_area_m2_ = 0.0;  // free floor reachable from the robot at the last plan
   double start_area_m2_ = 0.0;      // and from its start, when it ended for want of frontiers
   double most_reachable_m2_ = 0.0;  // the most free floor reachable at any plan
+  // The frontier rules in force: options_.frontiers, from final_rules_from_s_ (the first
+  // final check; -1 before) with the final cluster size.
+  FrontierParams frontiers_;
+  double final_rules_from_s_ = -1.0;
   Eigen::Vector2d start_m_ = Eigen::Vector2d::Zero();
   std::vector<ExplorationTarget> targets_;
   static constexpr size_t kMaxTargets = 400;

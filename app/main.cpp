@@ -184,6 +184,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 100))
       ->capture_default_str();
   mission_cmd
+      ->add_option("--final-class-fill-passes", mission.exploration.final_class_fill_passes,
+                   "The class fill's passes from the explorer's first check for frontiers "
+                   "before ending on (ExplorationOptions)")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
+  mission_cmd
+      ->add_option("--final-min-cluster", mission.exploration.final_min_cluster_cells,
+                   "Frontier clusters of this many cells count from the explorer's first check "
+                   "for frontiers before ending on (ExplorationOptions; 8 before it)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  mission_cmd
       ->add_option("--near-gain-cap", mission.exploration.frontiers.near_gain_cap_cells,
                    "A frontier whose path costs at most 4 m counts its cells up to this many "
                    "(0: off; FrontierParams)")

@@ -64,6 +64,8 @@ nlohmann::json options_json(const MissionOptions& o, bool explore, bool depth_no
           {"explore-turn-rate", o.exploration.turn_rate_radps},
           {"path-clearance", o.exploration.path_clearance_m},
           {"class-fill-passes", o.exploration.class_fill_passes},
+          {"final-class-fill-passes", o.exploration.final_class_fill_passes},
+          {"final-min-cluster", o.exploration.final_min_cluster_cells},
           {"ramp-cost", o.exploration.ramp_cost_factor},
           {"fitted-ramp-slopes", t.fitted_ramp_slopes},
           {"level-ramps-are-floor", t.level_ramps_are_floor},
@@ -657,6 +659,8 @@ MissionResult run_mission(const MissionOptions& options) {
   });
   // Exploration drives the mapping phase in the route's place.
   std::unique_ptr<Explorer> explorer;
+  // From the explorer's first final check on, its maps take the final class fill.
+  bool final_fill = false;
   if (explore) {
     const Eigen::Vector3d start_ground = ground_point();
     std::optional<std::vector<size_t>> start_floor;
@@ -671,7 +675,10 @@ MissionResult run_mission(const MissionOptions& options) {
             semantic->wait();
           }
           std::vector<std::uint8_t> classes = semantic->voxel_classes(mapper->grid());
-          fill_unclassified(mapper->grid(), classes, options.exploration.class_fill_passes);
+          final_fill = final_fill || final_check;
+          fill_unclassified(mapper->grid(), classes,
+                            final_fill ? options.exploration.final_class_fill_passes
+                                       : options.exploration.class_fill_passes);
           TraversabilityMap map = TraversabilityMap::from_maps(
               mapper->grid(), classes,
               explorer_traversability(options.topology.traversability, options.exploration));

@@ -316,13 +316,18 @@ Scenario load_scenario(const std::filesystem::path& path) {
       }
       f.near_gain_cap_cells = int(cap);
     }
-    if (exploration.has("class_fill_passes")) {
-      const double passes = exploration.number_or("class_fill_passes", 0.0);
-      if (!(passes >= 0.0 && passes <= 100.0 && passes == std::floor(passes))) {
-        exploration.fail("class_fill_passes", "expected a whole number from 0 to 100");
+    const auto fill_passes = [&](const char* key, int& passes) {
+      if (!exploration.has(key)) return;
+      const double n = exploration.number_or(key, 0.0);
+      if (!(n >= 0.0 && n <= 100.0 && n == std::floor(n))) {
+        exploration.fail(key, "expected a whole number from 0 to 100");
       }
-      m.exploration.class_fill_passes = int(passes);
-    }
+      passes = int(n);
+    };
+    fill_passes("class_fill_passes", m.exploration.class_fill_passes);
+    fill_passes("final_class_fill_passes", m.exploration.final_class_fill_passes);
+    m.exploration.final_min_cluster_cells =
+        exploration.positive_integer_or("final_min_cluster", m.exploration.final_min_cluster_cells);
     m.exploration.narrow_to_finish =
         exploration.boolean_or("narrow_to_finish", m.exploration.narrow_to_finish);
     m.exploration.second_looks = exploration.boolean_or("second_looks", m.exploration.second_looks);

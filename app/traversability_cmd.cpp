@@ -85,6 +85,7 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
   // As the mission's explorer builds it (app/mission.cpp), but for the start's assumed floor.
   ExplorationOptions exploration;
   std::string rules = "the defaults";
+  std::string final_note;
   try {
     saved = load_saved_maps(options.from);
     const std::filesystem::path report_path = options.from / "report.json";
@@ -109,16 +110,32 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
       if (!options.robot_radius_given)
         params.robot_radius_m = field("robot-radius", false).get<double>();
       exploration.path_clearance_m = field("path-clearance", false).get<double>();
-      // Reports before session 37 had no class-fill-passes: their runs filled two voxels deep.
-      exploration.class_fill_passes = 2;
-      if (o.contains("class-fill-passes")) {
-        const double passes = field("class-fill-passes", false).get<double>();
-        if (!(passes >= 0.0 && passes <= 100.0 && passes == std::floor(passes))) {
-          throw std::runtime_error(report_path.string() +
-                                   ": field options.class-fill-passes: expected a whole number "
-                                   "from 0 to 100");
+      const auto whole = [&](const char* key, int lo, int hi) {
+        const double n = field(key, false).get<double>();
+        if (!(n >= lo && n <= hi && n == std::floor(n))) {
+          throw std::runtime_error(report_path.string() + ": field options." + key +
+                                   ": expected a whole number from " + std::to_string(lo) + " to " +
+                                   std::to_string(hi));
         }
-        exploration.class_fill_passes = int(passes);
+        return int(n);
+      };
+      // Reports before session 37 had no class-fill-passes: their runs filled two voxels deep;
+      // before session 38 they had no final rules (ExplorationOptions::final_class_fill_passes).
+      exploration.class_fill_passes =
+          o.contains("class-fill-passes") ? whole("class-fill-passes", 0, 100) : 2;
+      const nlohmann::json final_from =
+          report.contains("exploration") && report["exploration"].is_object()
+              ? report["exploration"].value("final_rules_from_s", nlohmann::json())
+              : nlohmann::json();
+      if (!final_from.is_null() && !final_from.is_number()) {
+        throw std::runtime_error(report_path.string() +
+                                 ": field exploration.final_rules_from_s: expected a number or "
+                                 "null");
+      }
+      if (final_from.is_number() && o.contains("final-class-fill-passes")) {
+        exploration.class_fill_passes = whole("final-class-fill-passes", 0, 100);
+        exploration.frontiers.min_cluster_cells = whole("final-min-cluster", 1, 1000);
+        final_note = " (the explorer's final rules, from its first check before ending)";
       }
       if (!options.hit_heights_given)
         params.hit_height_surfaces =
@@ -251,11 +268,11 @@ int run_traversability_command(const TraversabilityCommandOptions& options) {
   std::printf(
       "rules: %s but as given: fitted ramp slopes %s, level ramps are floor %s, hit heights %s, "
       "robot radius %.2f m, path clearance %.2f m, ramp cost %.2f, classes filled %d voxels "
-      "deep\n",
+      "deep, frontier clusters of %d cells%s\n",
       rules.c_str(), params.fitted_ramp_slopes ? "on" : "off",
       params.level_ramps_are_floor ? "on" : "off", params.hit_height_surfaces ? "on" : "off",
       params.robot_radius_m, exploration.path_clearance_m, exploration.ramp_cost_factor,
-      exploration.class_fill_passes);
+      exploration.class_fill_passes, exploration.frontiers.min_cluster_cells, final_note.c_str());
   if (options.level_ramp_goals) exploration.frontiers.level_ramp_goals = *options.level_ramp_goals;
   if (options.uphill_goals) exploration.frontiers.uphill_goals = *options.uphill_goals;
   if (options.frontiers) print_frontiers(map, from, c0, c1, exploration.frontiers);

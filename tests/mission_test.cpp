@@ -213,6 +213,8 @@ TEST(Mission, TheReportRecordsTheOptionsItRanWith) {
   EXPECT_EQ(o["uphill-goals"], false);
   EXPECT_DOUBLE_EQ(o["pass-progress"].get<double>(), 2.0);
   EXPECT_EQ(o["class-fill-passes"], 2);
+  EXPECT_EQ(o["final-class-fill-passes"], 8);
+  EXPECT_EQ(o["final-min-cluster"], 4);
   EXPECT_EQ(o["level-ramps-are-floor"], false);
   EXPECT_EQ(o["hit-heights"], true);
   EXPECT_EQ(o["anchor-level-only"], true);

@@ -76,7 +76,8 @@ exploration: {level_ramps_are_floor: false, look_at_start: false, frontier_path_
               look_round: true, tour: true, frontier_gain_cap: 60, near_gain_cap: 150, look_faced_deg: 15,
               look_hold_s: 0.5, turn_in_place_above_deg: 40, turn_rate: 1.6,
               level_ramp_goals: true, uphill_goals: true, pass_progress_m2: 3,
-              class_fill_passes: 5}
+              class_fill_passes: 5, final_class_fill_passes: 12,
+              final_min_cluster: 5}
 expect:
   - route_completed == true
 )"));
@@ -121,6 +122,8 @@ expect:
   EXPECT_TRUE(s.mission.exploration.frontiers.uphill_goals);
   EXPECT_DOUBLE_EQ(s.mission.exploration.pass_progress_m2, 3.0);
   EXPECT_EQ(s.mission.exploration.class_fill_passes, 5);
+  EXPECT_EQ(s.mission.exploration.final_class_fill_passes, 12);
+  EXPECT_EQ(s.mission.exploration.final_min_cluster_cells, 5);
   EXPECT_DOUBLE_EQ(s.mission.exploration.frontiers.path_cost_power, 2.0);
   EXPECT_TRUE(s.mission.exploration.narrow_to_finish);
   EXPECT_FALSE(s.mission.exploration.second_looks);
@@ -155,6 +158,10 @@ TEST_F(ScenarioFiles, BadFilesAreRefusedWithTheLineAndField) {
        "exploration.near_gain_cap: expected a whole number of cells"},
       {"exploration: {class_fill_passes: 2.5}\nexpect: [route_completed == true]\n",
        "exploration.class_fill_passes: expected a whole number from 0 to 100"},
+      {"exploration: {final_class_fill_passes: -1}\nexpect: [route_completed == true]\n",
+       "exploration.final_class_fill_passes: expected a whole number from 0 to 100"},
+      {"exploration: {final_min_cluster: 0}\nexpect: [route_completed == true]\n",
+       "exploration.final_min_cluster: expected a whole number > 0, got '0'"},
 
       {"exploration: {ramp_cost: 0.5}\nexpect: [route_completed == true]\n",
        "exploration.ramp_cost: expected a number from 1 to 100"},

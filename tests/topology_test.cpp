@@ -1198,7 +1198,7 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
                                           "given: fitted ramp slopes on, level ramps are floor "
                                           "off, hit heights off, robot radius 0.28 m, path "
                                           "clearance 0.30 m, ramp cost 1.00, classes filled 2 "
-                                          "voxels deep\n")));
+                                          "voxels deep, frontier clusters of 8 cells\n")));
   TraversabilityCommandOptions given = options;
   given.params.level_ramps_are_floor = true;
   given.level_ramps_given = true;
@@ -1210,6 +1210,30 @@ TEST(Topology, TheTraversabilityCommandPrintsTheExplorersMapOfASavedMission) {
   EXPECT_NE(rules(options).second.find("ramp cost 1.50"), std::string::npos);
   EXPECT_NE(rules(options).second.find("classes filled 8 voxels deep"), std::string::npos);
   EXPECT_NE(rules(options).second.find("hit heights on"), std::string::npos);
+  // A run whose explorer ran short of frontiers made its maps with the final fill from then on;
+  // one that did not, with the first.
+  const auto explored = [&](const char* final_from) {
+    std::ofstream(dir / "report.json")
+        << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"
+           R"( "level-ramps-are-floor": false, "robot-radius": 0.28, "path-clearance": 0.3,)"
+           R"( "class-fill-passes": 2, "final-class-fill-passes": 8, "final-min-cluster": 4},)"
+           R"( "exploration": {"final_rules_from_s": )"
+        << final_from << "}}";
+  };
+  explored("412.5");
+  EXPECT_NE(rules(options).second.find("classes filled 8 voxels deep, frontier clusters of 4 "
+                                       "cells (the explorer's final rules"),
+            std::string::npos);
+  explored("null");
+  EXPECT_NE(rules(options).second.find("classes filled 2 voxels deep, frontier clusters of 8 "
+                                       "cells\n"),
+            std::string::npos);
+  explored("\"soon\"");
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(run_traversability_command(options), 2);
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find(
+                "field exploration.final_rules_from_s: expected a number or null"),
+            std::string::npos);
   // A fill depth that is no whole number is named.
   std::ofstream(dir / "report.json")
       << R"({"victims": {"list": []}, "options": {"fitted-ramp-slopes": true,)"

@@ -3,7 +3,8 @@
 # victim) since session 28: 0.98 of the 26 m^2 reachable floor when the budget (401 s) ran out,
 # all 4 victims and 5 false ones; the navigation after it tipped over (README "Exploration").
 # Session 29 (the unknown each look would see in its gain): 0.98, 4 of 4, 3 false. Session 36:
-# 0.89, 4 of 4, 4 false (seeds 2-4 meet the target).
+# 0.89, 4 of 4, 4 false (seeds 2-4 meet the target). Session 38 (the final rules, from its
+# first check for frontiers before ending): 0.92, 4 of 4, 4 false.
 # The expectations hold what it does now, so that a change that makes it worse shows.
 format: rescue-scenario/1
 name: explore_generated_3004

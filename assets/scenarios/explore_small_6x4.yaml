@@ -17,6 +17,9 @@ expect:
   # would see in its gain): `explored` at 173 s with 0.99, 4 of 4, 1 false; seeds 1-12 both
   # targets in 12 (seed 7 `stuck` at 155 s with 0.97 and 4 of 4), 10 false in all.
   - exploration.stop_reason == "explored"
+  # It ended for want of frontiers, so it checked for them first, with the final rules
+  # (deeper class fill, smaller clusters) from then on (session 38).
+  - exploration.final_rules_from_s >= 0
   - exploration.time_s <= 300
   - exploration.coverage >= 0.95
   - victims.found >= 4
