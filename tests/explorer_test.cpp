@@ -696,6 +696,9 @@ TEST(Explorer, TheGroundRoundTheStartIsLookedAtToo) {
         world.known[i] = world.truth[i];
     }
     ExplorationOptions options;
+    // The rule under test alone: the final rules' smaller clusters (from the first check
+    // before ending) would look at what it leaves.
+    options.final_min_cluster_cells = options.frontiers.min_cluster_cells;
     options.frontiers.assumed_is_frontier = assumed_is_frontier;
     options.frontiers.goals_by_view = goals_by_view;
     Explorer explorer(ControllerParams{}, options, [&](bool) { return world.map(); });
@@ -1044,9 +1047,12 @@ TEST(Explorer, AWayClosedInTheMapOnTheDriveIsTriedAgain) {
   // The room is known but for the pocket. The gap past the stub is closed in the first two maps
   // rebuilt on the drive to each frontier cell aimed at (the margins at a doorway's walls' ends
   // flicker with their noise): given up at the first, the pocket is never seen.
-  const auto explore = [](int max_unreachable) {
+  const auto explore = [](int max_unreachable, bool final_rules = false) {
     FakeWorld world = known_but_the_pocket();
     ExplorationOptions options;
+    // The rule under test alone: the final rules' smaller clusters (from the first check
+    // before ending) would look at what it leaves.
+    if (!final_rules) options.final_min_cluster_cells = options.frontiers.min_cluster_cells;
     options.max_unreachable = max_unreachable;
     const Explorer* explorer = nullptr;
     std::map<std::pair<int, int>, int> closed;  // per cell aimed at, the maps closed on the way
@@ -1071,6 +1077,12 @@ TEST(Explorer, AWayClosedInTheMapOnTheDriveIsTriedAgain) {
   EXPECT_GT(once_unseen, 12) << once.dump(2);  // of the pocket's 24 cells (the border's aside)
   const auto [again, unseen] = explore(ExplorationOptions{}.max_unreachable);
   EXPECT_EQ(unseen, 0) << again.dump(2);
+  // Given up at the first, with the final rules (the defaults: smaller clusters count once
+  // the explorer runs short) the pocket is seen all the same (measured: none of it unseen).
+  const auto [final_rules, final_unseen] = explore(1, true);
+  EXPECT_EQ(final_unseen, 0) << final_rules.dump(2);
+  EXPECT_TRUE(final_rules["final_rules_from_s"].is_number()) << final_rules.dump(2);
+  EXPECT_TRUE(once["final_rules_from_s"].is_number()) << once.dump(2);  // checked, still 8
 }
 
 TEST(Explorer, ADriveThatFailsFarFromItsGoalDoesNotGiveTheFrontierUp) {
@@ -1090,6 +1102,9 @@ TEST(Explorer, ADriveThatFailsFarFromItsGoalDoesNotGiveTheFrontierUp) {
       return deg_to_rad(26.0);
     };
     ExplorationOptions options;
+    // The rule under test alone: the final rules' smaller clusters (from the first check
+    // before ending) would look at what it leaves.
+    options.final_min_cluster_cells = options.frontiers.min_cluster_cells;
     options.attempt_radius_m = attempt_radius_m;
     Explorer e(ControllerParams{}, options, [&](bool) { return world.map(); });
     world.run(e, 900.0);
@@ -1129,6 +1144,9 @@ TEST(Explorer, AFrontierGivenUpIsTriedAgainAfterEachPassThatSawMoreGround) {
       return deg_to_rad(26.0);
     };
     ExplorationOptions options;
+    // The rule under test alone: the final rules' smaller clusters (from the first check
+    // before ending) would look at what it leaves.
+    options.final_min_cluster_cells = options.frontiers.min_cluster_cells;
     options.attempt_radius_m = std::numeric_limits<double>::infinity();
     options.pass_progress_m2 = pass_progress_m2;
     const Explorer* explorer = nullptr;
